@@ -47,12 +47,18 @@ class FluidParticles:
         Positions [m], shape (n,).
     vx, vy : numpy.ndarray, optional
         Initial velocities [m/s], shape (n,); zero when omitted.
+    rho : numpy.ndarray, optional
+        Initial densities [kg/m^3], shape (n,), positive. When given they are used as they are (no
+        hydrostatic start for the fluid, whatever ``SolverConfig.hydrostatic_init`` says) and a particle's
+        mass is rho dx^dim, so that its volume m / rho is the lattice's dx^dim. Omitted: the hydrostatic start
+        (or rho0) of ``reference_solver.initial_state``.
     """
 
     x: np.ndarray
     y: np.ndarray
     vx: np.ndarray | None = None
     vy: np.ndarray | None = None
+    rho: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         self.x = _as_float_array("fluid x", self.x)
@@ -62,6 +68,12 @@ class FluidParticles:
         self.vy = np.zeros(n) if self.vy is None else _as_float_array("fluid vy", self.vy)
         if not (self.y.size == self.vx.size == self.vy.size == n):
             raise ValueError("fluid x, y, vx, vy must have the same length")
+        if self.rho is not None:
+            self.rho = _as_float_array("fluid rho", self.rho)
+            if self.rho.size != n:
+                raise ValueError("fluid rho must have the same length as fluid x")
+            if not np.all(self.rho > 0.0):
+                raise ValueError("fluid rho must be positive")
 
 
 @dataclass
@@ -206,7 +218,13 @@ class SolverConfig:
     eos_p1, eos_p2 : float
         EOS parameters: (gamma, unused) for Tait, unused for linear, (s, Gamma0) for Mie-Gruneisen.
     gravity : tuple of float
-        Gravitational acceleration (gx, gy) [m/s^2].
+        Gravitational acceleration (gx, gy) [m/s^2]; (0, 0) is allowed (the start is then at rho0).
+    body_force : tuple of float
+        A further body acceleration (fx, fy) [m/s^2] acting on every fluid particle besides gravity, e.g. the
+        driving force of Poiseuille flow (Morris, Fox & Zhu 1997, sec. 5.1). It enters wherever gravity
+        enters the momentum balance: the fluid's acceleration and the (g + f - a_w) term of the Adami wall
+        pressure. It does not enter the hydrostatic start, the Fourtakas term or the potential energy, which
+        use gravity alone.
     alpha, beta : float
         Monaghan (1992) artificial-viscosity coefficients [-].
     viscosity : float
@@ -259,6 +277,7 @@ class SolverConfig:
     eos_p1: float = 7.0
     eos_p2: float = 0.0
     gravity: tuple[float, float] = (0.0, -9.81)
+    body_force: tuple[float, float] = (0.0, 0.0)
     alpha: float = 0.02
     beta: float = 0.0
     viscosity: float = 0.0
@@ -295,7 +314,12 @@ class SolverConfig:
         low, high = self.density_band
         if not 0.0 < low < 1.0 < high:
             raise ValueError("density_band must satisfy 0 < low < 1 < high")
-        self.gravity = (float(self.gravity[0]), float(self.gravity[1]))
+        for name in ("gravity", "body_force"):
+            value = tuple(float(v) for v in getattr(self, name))
+            if len(value) != 2 or not all(math.isfinite(v) for v in value):
+                given = getattr(self, name)
+                raise ValueError(f"{name} must be two finite numbers (x, y) [m/s^2], not {given!r}")
+            setattr(self, name, value)
         self.snapshot_times = tuple(sorted(float(t) for t in self.snapshot_times))
 
     @property

@@ -36,7 +36,7 @@ from .integrators import (
     advance,
     set_body_kinematics,
 )
-from .layout import F_P, F_P_RHO2, F_RHO, F_VX, F_VY, F_X, F_Y, T_ID, T_KIND
+from .layout import F_AUX_RHO, F_MASS, F_P, F_P_RHO2, F_RHO, F_VX, F_VY, F_X, F_Y, T_ID, T_KIND
 from .motion import body_state, pack_tables
 from .neighbours import CELL_SKIN, Grid
 from .numba_cache import source_digest
@@ -106,6 +106,8 @@ class _System:
 
     def __init__(self, setup: Setup, config: SolverConfig) -> None:
         arrays = initial_arrays(setup, config)
+        if setup.fluid.rho is not None:
+            _set_given_density(arrays.fields, setup.fluid.rho, config)
         self.fields = arrays.fields
         self.tags = arrays.tags
         self.n_fluid = arrays.n_fluid
@@ -130,6 +132,8 @@ class _System:
             eos_p2=config.eos_p2,
             gx=config.gravity[0],
             gy=config.gravity[1],
+            fx=config.body_force[0],
+            fy=config.body_force[1],
             alpha=config.alpha,
             beta=config.beta,
             nu=config.viscosity,
@@ -166,6 +170,15 @@ class _System:
             dt_log,
             self.crossed,
         )
+
+
+def _set_given_density(fields: np.ndarray, rho: np.ndarray, config: SolverConfig) -> None:
+    """Start the fluid (the first ``rho.size`` columns, before any sort) at the given densities, with masses
+    rho dx^dim so that every particle's volume is dx^dim (``FluidParticles.rho``)."""
+    fluid = slice(0, rho.size)
+    fields[F_RHO, fluid] = rho
+    fields[F_AUX_RHO, fluid] = rho
+    fields[F_MASS, fluid] = rho * config.dx**config.dim
 
 
 def _motion_tables(

@@ -91,6 +91,9 @@ class SchemeParams(NamedTuple):
     eos_p2: float
     gx: float
     gy: float
+    fx: float
+    """Body force besides gravity (``SolverConfig.body_force``) [m/s^2], x component."""
+    fy: float
     alpha: float
     beta: float
     nu: float
@@ -275,8 +278,9 @@ def adami_wall_state(
 
     Over the fluid particles f within the support of w (Adami, Hu & Adams 2012, J. Comput. Phys. 231, 7057):
 
-    * p_w = [sum_f p_f W_wf + (g - a_w) . sum_f rho_f r_wf W_wf] / sum_f W_wf (eq. 27,
-      ``equations.adami_wall_pressure``), a_w the wall's acceleration (``awx``, ``awy``);
+    * p_w = [sum_f p_f W_wf + (g + f - a_w) . sum_f rho_f r_wf W_wf] / sum_f W_wf (eq. 27,
+      ``equations.adami_wall_pressure``), a_w the wall's acceleration (``awx``, ``awy``), g + f the body
+      acceleration of the fluid (gravity and the body force);
     * rho_w = rho(p_w) through the inverse EOS (eq. 28);
     * p_w is clipped at zero (a choice of this solver, not of the paper): a negative extrapolated pressure,
       e.g. at a free surface along a rising gate, would pull the fluid into the wall, as the clamp rho >= rho0
@@ -324,7 +328,9 @@ def adami_wall_state(
         if sum_w > 0.0:
             sum_rx *= prm.wall_hydrostatic
             sum_ry *= prm.wall_hydrostatic
-            pw = max(adami_wall_pressure(sum_pw, sum_rx, sum_ry, sum_w, prm.gx, prm.gy, awx[w], awy[w]), 0.0)
+            bx = prm.gx + prm.fx
+            by = prm.gy + prm.fy
+            pw = max(adami_wall_pressure(sum_pw, sum_rx, sum_ry, sum_w, bx, by, awx[w], awy[w]), 0.0)
             rho_w = density_from_pressure(prm.eos_id, pw, prm.rho0, prm.c0, prm.eos_p1, prm.eos_p2)
             p[w] = pw
             rho[w] = rho_w
@@ -535,11 +541,12 @@ def compute_rates(
         d v_i / dt   = -sum_j m_j (p_i / rho_i^2 + p_j / rho_j^2 + Pi_ij) grad_i W_ij   (Monaghan 1992)
                        + sum_j m_j (mu_i + mu_j) / (rho_i rho_j) r_ij . grad_i W_ij / (r^2 + eta^2) v_ij
                                                                               (Morris et al. 1997, nu > 0)
-                       + g
+                       + g + f
 
-    with Pi_ij Monaghan's artificial viscosity (c_ij = c0, rho_ij the mean density). For a dynamic-boundary
-    wall particle only the continuity sum over its fluid neighbours is computed (Crespo et al. 2007); wall
-    accelerations (the walls' own, prescribed) are left untouched.
+    with f the body force besides gravity (``SolverConfig.body_force``), Pi_ij Monaghan's artificial
+    viscosity (c_ij = c0, rho_ij the mean density). For a dynamic-boundary wall particle only the continuity
+    sum over its fluid neighbours is computed (Crespo et al. 2007); wall accelerations (the walls' own,
+    prescribed) are left untouched.
 
     Each pair is evaluated once (``pair_rates``): particle i of cell (cx, cy) (its cell at the last sort,
     from ``x_sort``, ``y_sort``) meets the later particles of its own cell and those of the cells (cx, cy + 1)
@@ -592,8 +599,8 @@ def compute_rates(
                     ay[i] += ay_i
     for i in prange(x.size):
         if kind[i] == FLUID:
-            ax[i] += prm.gx
-            ay[i] += prm.gy
+            ax[i] += prm.gx + prm.fx
+            ay[i] += prm.gy + prm.fy
 
 
 @njit(cache=True)
