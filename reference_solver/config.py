@@ -10,6 +10,13 @@ Three groups:
 * the numerical method and its stopping rules: ``SolverConfig``;
 * the quantities sampled at every output time: ``Probes``.
 
+Besides the free-surface flows of the validation cases, the objects describe the exact-solution problems of
+code verification (docs/code_verification.md): a body force besides gravity and zero gravity
+(``SolverConfig.body_force``, ``gravity=(0, 0)``), initial velocities and densities from the case
+(``FluidParticles.vx``, ``vy``, ``rho``), periodic boxes (``SolverConfig.periodic`` over ``domain``),
+free-slip Adami walls (``wall_slip``) and the Bonet & Lok kernel-gradient correction
+(``kernel_correction``). Each defaults to the solver as it was, bit for bit.
+
 Names are checked when the objects are built, so that a typo fails before any compilation:
 
 >>> SolverConfig(dx=0.02, c0=17.0, t_end=1.0, output_dt=0.01, boundary="ghost")
@@ -235,6 +242,13 @@ class SolverConfig:
         The delta of delta-SPH [-].
     boundary : str
         ``"dynamic"`` (Crespo et al. 2007) or ``"adami"`` (Adami et al. 2012).
+    wall_slip : str
+        Viscous condition of Adami walls: ``"no_slip"`` (ghost velocity 2 v_w - <v_f>) or ``"free_slip"``
+        (ghost velocity <v_f>, the fluid's own: no viscous shear across the wall); see
+        ``scheme.adami_wall_state``. Free slip needs ``boundary="adami"``.
+    kernel_correction : str
+        ``"none"`` or ``"bonet_lok"``: the first-order kernel-gradient correction of Bonet & Lok (1999) in the
+        gradient terms of the pair loop (``scheme.kernel_correction_matrices``).
     integrator : str
         ``"symplectic"`` (kick-drift-kick) or ``"verlet"``.
     cfl : float
@@ -247,7 +261,13 @@ class SolverConfig:
         Times at which full particle snapshots are stored [s].
     domain : tuple of float, optional
         (x_min, x_max, y_min, y_max) [m]; a fluid particle outside stops the run. Default: the bounding box
-        of all particles at t = 0, widened by half its size on each side.
+        of all particles at t = 0, widened by half its size on each side. Required when ``periodic``.
+    periodic : tuple of bool
+        Periodic in x, in y: the domain's side in that direction is one period L (x_max - x_min or
+        y_max - y_min), fluid particles leaving through one side enter through the other, and neighbours are
+        found across the seam at their minimum-image distance (``reference_solver.neighbours.Grid``). The
+        period must hold at least 3 cells of the support radius R (1 + ``neighbours.CELL_SKIN``); wall
+        particles must lie inside the domain in a periodic direction; moving bodies are not wrapped.
     density_band : tuple of float
         (low, high) bounds of rho / rho0 for the health check.
     density_band_fraction : float
@@ -284,12 +304,15 @@ class SolverConfig:
     delta_sph: str = "none"
     delta_coefficient: float = 0.1
     boundary: str = "adami"
+    wall_slip: str = "no_slip"
+    kernel_correction: str = "none"
     integrator: str = "symplectic"
     cfl: float = 0.25
     verlet_euler_interval: int = 40
     hydrostatic_init: bool = True
     snapshot_times: tuple[float, ...] = ()
     domain: tuple[float, float, float, float] | None = None
+    periodic: tuple[bool, bool] = (False, False)
     density_band: tuple[float, float] = (0.9, 1.1)
     density_band_fraction: float = 0.05
     dt_floor: float = 1e-8
@@ -307,6 +330,10 @@ class SolverConfig:
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0.0):
                 raise ValueError(f"{name} must be positive and finite, not {value!r}")
+        if self.wall_slip == "free_slip" and self.boundary != "adami":
+            raise ValueError(
+                "wall_slip 'free_slip' needs boundary 'adami' (dynamic walls have no ghost velocity)"
+            )
         if self.viscosity < 0.0 or self.alpha < 0.0 or self.beta < 0.0:
             raise ValueError("viscosity, alpha and beta must be >= 0")
         if self.verlet_euler_interval < 1:
@@ -321,6 +348,18 @@ class SolverConfig:
                 raise ValueError(f"{name} must be two finite numbers (x, y) [m/s^2], not {given!r}")
             setattr(self, name, value)
         self.snapshot_times = tuple(sorted(float(t) for t in self.snapshot_times))
+        if len(self.periodic) != 2:
+            raise ValueError(f"periodic must be two booleans (x, y), not {self.periodic!r}")
+        self.periodic = (bool(self.periodic[0]), bool(self.periodic[1]))
+        if self.domain is not None:
+            box = tuple(float(v) for v in self.domain)
+            if not (len(box) == 4 and box[1] > box[0] and box[3] > box[2]):
+                raise ValueError(
+                    f"domain must be (x_min, x_max, y_min, y_max), non-empty, not {self.domain!r}"
+                )
+            self.domain = box
+        if any(self.periodic) and self.domain is None:
+            raise ValueError("periodic boundaries need the domain (x_min, x_max, y_min, y_max): one period")
 
     @property
     def h(self) -> float:

@@ -7,7 +7,8 @@ good output, and returns the reason as a sentence. Checks, in order:
   t=0.412 s, step 1234"``; inside the step loop a non-finite time step (from a non-finite velocity or
   acceleration) is reported the same way, naming the first non-finite field found;
 * density: more than ``density_band_fraction`` of the fluid outside ``density_band`` times rho0;
-* domain: a fluid particle outside the domain box;
+* domain: a fluid particle outside the domain box (not checked in a periodic direction, where the particles
+  are wrapped into the box);
 * time step below ``dt_floor`` (step loop);
 * a fluid particle crossing the core line (mid-plane) of a moving body (step loop,
   ``integrators.count_body_crossings``).
@@ -46,6 +47,7 @@ def check_state(
     density_band: tuple[float, float],
     density_band_fraction: float,
     domain: tuple[float, float, float, float],
+    periodic: tuple[bool, bool] = (False, False),
 ) -> str | None:
     """Check the particle state at an output time; the stop reason, or None when healthy.
 
@@ -65,6 +67,8 @@ def check_state(
         Largest tolerated fraction of fluid particles outside the band.
     domain : tuple of float
         (x_min, x_max, y_min, y_max) [m].
+    periodic : tuple of bool
+        Periodic in x, in y: the particles are wrapped into the box there, and the domain check skips it.
     """
     name = non_finite_field(fields, tags)
     if name is not None:
@@ -82,7 +86,9 @@ def check_state(
         )
     x = fields[F_X]
     y = fields[F_Y]
-    out = fluid & ((x < domain[0]) | (x > domain[1]) | (y < domain[2]) | (y > domain[3]))
+    out_x = np.zeros(x.size, dtype=bool) if periodic[0] else (x < domain[0]) | (x > domain[1])
+    out_y = np.zeros(y.size, dtype=bool) if periodic[1] else (y < domain[2]) | (y > domain[3])
+    out = fluid & (out_x | out_y)
     if np.any(out):
         particle = int(np.min(tags[T_ID][out]))
         return f"particle {particle} left the domain at t={t:.6g} s, step {step}"

@@ -29,6 +29,10 @@ with, every ``verlet_euler_interval`` steps (and at the first), the Euler step v
 rho^{n+1} = rho^n + dt (d rho/dt)^n, which keeps the even and odd sequences from decoupling. The ``F_AUX_*``
 rows hold v^{n-1}, rho^{n-1}.
 
+In a periodic box (``SolverConfig.periodic``) every fluid particle that drifted out through one side is put
+back through the other after each drift (``wrap_positions``), before the rates are evaluated; walls and
+bodies are never wrapped.
+
 Dynamic-boundary wall particles integrate their density the same way, clamped below at rho0 so that walls
 never attract fluid (Crespo et al. 2007; Crespo et al. 2015, sec. 2.4). Body particles are placed at every
 step on their smoothed table path (``reference_solver.motion``).
@@ -63,7 +67,7 @@ from .layout import (
     T_KIND,
 )
 from .motion import body_state
-from .neighbours import Grid
+from .neighbours import Grid, periodic_coordinate
 from .options import BOUNDARY_DYNAMIC
 from .scheme import SchemeParams, SortBuffers, evaluate_rates
 
@@ -307,6 +311,16 @@ def verlet_update(
         fields[F_VY, i] = vy_new
 
 
+@njit(cache=True, parallel=True)
+def wrap_positions(fields: np.ndarray, kind: np.ndarray, grid: Grid) -> None:
+    """Move every fluid particle that left a periodic box through one side back in through the other:
+    x <- x_min + (x - x_min) mod L_x, likewise in y (``neighbours.periodic_coordinate``)."""
+    for i in prange(kind.size):
+        if kind[i] == FLUID:
+            fields[F_X, i] = periodic_coordinate(fields[F_X, i], grid.x_min, grid.period_x)
+            fields[F_Y, i] = periodic_coordinate(fields[F_Y, i], grid.y_min, grid.period_y)
+
+
 @njit(cache=True)
 def body_boxes(box0: np.ndarray, state: np.ndarray, boxes: np.ndarray) -> None:
     """The bodies' core lines (degenerate boxes) box0, at zero displacement, shifted by X(t) in ``state``."""
@@ -351,6 +365,7 @@ def advance(
     n_bodies = controls.n_bodies
     kind = tags[T_KIND]
     dynamic = prm.boundary_id == BOUNDARY_DYNAMIC
+    periodic = grid.period_x > 0.0 or grid.period_y > 0.0
     state = np.zeros((max(n_bodies, 1), 6))
     boxes = np.zeros((max(n_bodies, 1), 4))
     v_max, a_max = max_speed_and_acceleration(fields, kind)
@@ -379,6 +394,8 @@ def advance(
             if count_body_crossings(fields, kind, boxes, dt, verlet, crossed) > 0:
                 particle, body = first_crossing(crossed, tags[T_ID])
                 return STATUS_CROSSED, t + dt, step + 1, n_logged, particle, body, dt
+        if periodic:
+            wrap_positions(fields, kind, grid)
         if verlet:
             evaluate_rates(fields, tags, grid, buffers, prm, F_VX, F_RHO)
         else:

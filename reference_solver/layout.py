@@ -33,12 +33,18 @@ F_Y0 = 16
 F_P_RHO2 = 17
 F_X_SORT = 18
 F_Y_SORT = 19
-N_FIELDS = 20
+F_L11 = 20
+F_L12 = 21
+F_L21 = 22
+F_L22 = 23
+N_FIELDS = 24
 """Rows of ``fields``: position, velocity, density; the integrator's auxiliary copies of velocity and density
 (``F_AUX_*``); the rates (for walls ``F_AX``, ``F_AY`` hold the wall's own acceleration); pressure; mass; the
 walls' viscous velocity; a body particle's position at zero displacement; p / rho^2, computed once per
 particle for the pressure force; the position at the last cell sort (``F_X_SORT``, ``F_Y_SORT``; unused before
-the first sort), from which the scheme decides when to sort again."""
+the first sort), from which the scheme decides when to sort again; the kernel-gradient correction matrix L
+of Bonet & Lok (1999) (``F_L11`` .. ``F_L22``, row-major; written and read only when ``kernel_correction``
+is on)."""
 
 T_KIND = 0
 T_BODY = 1

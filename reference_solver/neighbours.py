@@ -4,7 +4,7 @@ The plane is cut into square cells whose side is the kernel support radius R (ti
 round-off can never put two particles closer than R into cells two apart). A counting sort over the cell index
 c = cx ncy + cy reorders the particles so that each cell's particles are contiguous, and ``cell_start[c]`` ..
 ``cell_start[c + 1]`` is the slice of cell c. Because the index runs along y first, the three cells (cx',
-cy - 1 .. cy + 1) of one column are also contiguous (``column_slice``), and so is a whole column, or a stripe
+cy - 1 .. cy + 1) of one column are also contiguous (``column_slices``), and so is a whole column, or a stripe
 of columns: the neighbours of a particle are three slices of the sorted arrays, read without any neighbour
 list (Hockney & Eastwood 1988, "Computer Simulation Using Particles", ch. 8; Monaghan 2005, Rep. Prog. Phys.
 68, 1703, sec. 6). Building costs O(N).
@@ -13,6 +13,13 @@ The solver keeps the sorted order across steps (Verlet 1967's skin, applied to c
 side R (1 + s), s = ``CELL_SKIN``, and it sorts again only when some particle has moved more than s R / 2
 since the last sort. Two particles closer than R now were then closer than R (1 + s), hence in neighbouring
 cells of the old sort, so the search stays exact.
+
+Periodic boundaries (``Grid.covering(..., periodic=...)``): in a periodic direction the cells tile the period
+exactly (floor(L / cell) cells, at least 3), the stencil wraps (the column after the last is column 0, the row
+above the top is row 0, so a column's three cells become two slices), and a pair's separation is its minimum
+image r - L round(r / L) (``minimum_image``); the integrators put the particles back into the box after each
+drift (``periodic_coordinate``). With at least three cells per period a pair of cells is met once by the
+half stencil and a particle's images never both fall within the support.
 
 Cell coordinates are clamped to the grid, which keeps the search exact for particles outside the grid's box
 (clamping never separates two cells by more than one), only slower there; the runner stops a run whose fluid
@@ -40,38 +47,82 @@ re-sorted every several steps instead of at every step."""
 
 
 class Grid(NamedTuple):
-    """A uniform cell grid covering a box, with cells of side ``CELL_SAFETY * radius``.
+    """A uniform cell grid covering a box, with cells of side ``CELL_SAFETY * radius``, or a periodic box.
 
     A named tuple, so that compiled code receives it as one argument; build it with ``Grid.covering``.
+
+    In a periodic direction (``period_x`` or ``period_y`` > 0) the cells tile the period exactly: their
+    number is floor(L / (CELL_SAFETY radius)), at least 3, so that a cell is at least as wide as the radius
+    and the cells cx - 1, cx, cx + 1 (taken modulo the count) are three different cells; the cell above the
+    top row is row 0, the column right of the last is column 0, and the distance of two particles is the
+    minimum image (``minimum_image``).
 
     Examples
     --------
     >>> grid = Grid.covering((0.0, 1.0, 0.0, 0.5), 0.1)
     >>> grid.ncx, grid.ncy, grid.n_cells
     (10, 5, 50)
+    >>> periodic = Grid.covering((0.0, 1.0, 0.0, 0.5), 0.15, periodic=(True, False))
+    >>> periodic.ncx, round(1.0 / periodic.inv_cell, 6), periodic.period_x, periodic.period_y
+    (6, 0.166667, 1.0, 0.0)
     """
 
     x_min: float
     y_min: float
     inv_cell: float
+    """1 / the cell width in x [1/m]."""
     ncx: int
     ncy: int
+    inv_cell_y: float
+    """1 / the cell height in y [1/m] (equal to ``inv_cell`` unless a periodic direction fits its period)."""
+    period_x: float
+    """The period L_x = x_max - x_min [m] when periodic in x, else 0."""
+    period_y: float
+    """The period L_y [m] when periodic in y, else 0."""
 
     @classmethod
-    def covering(cls, box: tuple[float, float, float, float], radius: float) -> Grid:
-        """The grid over ``box`` = (x_min, x_max, y_min, y_max) [m] for the interaction ``radius`` [m]."""
+    def covering(
+        cls,
+        box: tuple[float, float, float, float],
+        radius: float,
+        periodic: tuple[bool, bool] = (False, False),
+    ) -> Grid:
+        """The grid over ``box`` = (x_min, x_max, y_min, y_max) [m] for the interaction ``radius`` [m],
+        periodic in x and/or y as ``periodic`` says; ValueError when a periodic side holds fewer than three
+        cells of side ``radius``."""
         x_min, x_max, y_min, y_max = (float(v) for v in box)
         if not (radius > 0.0 and x_max > x_min and y_max > y_min):
             raise ValueError("a grid needs a positive radius and a non-empty box")
-        inv_cell = 1.0 / (radius * CELL_SAFETY)
-        ncx = max(1, int(math.ceil((x_max - x_min) * inv_cell)))
-        ncy = max(1, int(math.ceil((y_max - y_min) * inv_cell)))
-        return cls(x_min, y_min, inv_cell, ncx, ncy)
+        cell = radius * CELL_SAFETY
+        counts = []
+        inverses = []
+        periods = []
+        for axis, length, wrap in (("x", x_max - x_min, periodic[0]), ("y", y_max - y_min, periodic[1])):
+            if wrap:
+                n = int(math.floor(length / cell))
+                if n < 3:
+                    raise ValueError(
+                        f"the domain is too small for the support: periodic in {axis} needs a period of at "
+                        f"least 3 cells of {cell:.6g} m (the support radius and its skin), not {length:.6g} m"
+                    )
+                counts.append(n)
+                inverses.append(n / length)
+                periods.append(length)
+            else:
+                counts.append(max(1, int(math.ceil(length / cell))))
+                inverses.append(1.0 / cell)
+                periods.append(0.0)
+        return cls(x_min, y_min, inverses[0], counts[0], counts[1], inverses[1], periods[0], periods[1])
 
     @classmethod
-    def with_skin(cls, box: tuple[float, float, float, float], radius: float) -> Grid:
+    def with_skin(
+        cls,
+        box: tuple[float, float, float, float],
+        radius: float,
+        periodic: tuple[bool, bool] = (False, False),
+    ) -> Grid:
         """The solver's grid over ``box``: cells of side R (1 + ``CELL_SKIN``), kept across steps."""
-        return cls.covering(box, radius * (1.0 + CELL_SKIN))
+        return cls.covering(box, radius * (1.0 + CELL_SKIN), periodic)
 
     @property
     def n_cells(self) -> int:
@@ -80,38 +131,116 @@ class Grid(NamedTuple):
 
 
 @njit(cache=True, inline="always")
-def cell_coords(
-    xi: float, yi: float, x_min: float, y_min: float, inv_cell: float, ncx: int, ncy: int
-) -> tuple[int, int]:
-    """Cell coordinates (cx, cy) of the point (xi, yi), clamped to the grid."""
-    cx = int(math.floor((xi - x_min) * inv_cell))
-    cy = int(math.floor((yi - y_min) * inv_cell))
-    return min(max(cx, 0), ncx - 1), min(max(cy, 0), ncy - 1)
+def cell_index(xi: float, x_min: float, inv_cell: float, nc: int) -> int:
+    """Cell index floor((xi - x_min) / cell) along one axis, clamped to 0 .. nc - 1."""
+    c = int(math.floor((xi - x_min) * inv_cell))
+    return min(max(c, 0), nc - 1)
 
 
 @njit(cache=True, inline="always")
-def column_slice(cell_start: np.ndarray, col: int, cy: int, ncy: int) -> tuple[int, int]:
-    """Slice [begin, end) of the sorted particles in cells cy - 1 .. cy + 1 of grid column ``col``."""
-    first = col * ncy + max(cy - 1, 0)
-    last = col * ncy + min(cy + 1, ncy - 1)
-    return cell_start[first], cell_start[last + 1]
+def cell_coords(xi: float, yi: float, grid: Grid) -> tuple[int, int]:
+    """Cell coordinates (cx, cy) of the point (xi, yi), clamped to the grid."""
+    return (
+        cell_index(xi, grid.x_min, grid.inv_cell, grid.ncx),
+        cell_index(yi, grid.y_min, grid.inv_cell_y, grid.ncy),
+    )
+
+
+@njit(cache=True, inline="always")
+def minimum_image(r: float, period: float) -> float:
+    """The component r of a separation, moved by whole periods to the nearest image: r - L round(r / L) in
+    a periodic direction (``period`` L > 0), r itself otherwise."""
+    if period > 0.0:
+        return r - period * math.floor(r / period + 0.5)
+    return r
+
+
+@njit(cache=True, inline="always")
+def periodic_coordinate(xi: float, x_min: float, period: float) -> float:
+    """The coordinate xi moved by whole periods into [x_min, x_min + L) (``period`` L > 0), else xi."""
+    if period > 0.0:
+        return xi - period * math.floor((xi - x_min) / period)
+    return xi
+
+
+@njit(cache=True, inline="always")
+def stencil_column(col: int, ncx: int, periodic_x: bool) -> int:
+    """Grid column ``col`` (which may be -1 or ncx), wrapped when periodic in x; -1 when outside the grid."""
+    if periodic_x:
+        if col < 0:
+            return col + ncx
+        if col >= ncx:
+            return col - ncx
+        return col
+    if col < 0 or col >= ncx:
+        return -1
+    return col
+
+
+@njit(cache=True, inline="always")
+def column_slices(
+    cell_start: np.ndarray, col: int, cy: int, ncy: int, periodic_y: bool
+) -> tuple[int, int, int, int]:
+    """The particles of cells cy - 1 .. cy + 1 of grid column ``col`` as two slices [b1, e1), [b2, e2).
+
+    Without periodicity in y the rows are clamped to the grid and contiguous (the second slice is empty);
+    with it, the row below row 0 is row ncy - 1 and the row above row ncy - 1 is row 0, which the second
+    slice holds.
+    """
+    lo = cy - 1
+    hi = cy + 1
+    b2 = 0
+    e2 = 0
+    base = col * ncy
+    if periodic_y:
+        if lo < 0:
+            b2, e2 = cell_start[base + ncy - 1], cell_start[base + ncy]
+            lo = 0
+        elif hi >= ncy:
+            b2, e2 = cell_start[base], cell_start[base + 1]
+            hi = ncy - 1
+    return cell_start[base + max(lo, 0)], cell_start[base + min(hi, ncy - 1) + 1], b2, e2
+
+
+@njit(cache=True, inline="always")
+def half_stencil(
+    cell_start: np.ndarray, i: int, cx: int, cy: int, grid: Grid
+) -> tuple[int, int, int, int, int, int, int, int]:
+    """The candidates j of the sorted particle i of cell (cx, cy) in the half stencil, as four slices.
+
+    The later particles of i's own cell, the cell (cx, cy + 1), and the cells (cx + 1, cy - 1 .. cy + 1): a
+    stencil that visits every pair of neighbouring cells once (for a periodic grid because it has at least
+    three cells per periodic side, so that the offsets +1 and -1 never name the same cell). The own cell
+    after i and the cell above are contiguous in the column-major order, except across the top of a grid
+    periodic in y (then the cell above, row 0, is the second slice); the next column is the third and fourth
+    (``column_slices``), column 0 after the last one when periodic in x, empty when there is no next column.
+    """
+    ncy = grid.ncy
+    periodic_y = grid.period_y > 0.0
+    base = cx * ncy
+    b2 = 0
+    e2 = 0
+    if periodic_y and cy == ncy - 1:
+        e1 = cell_start[base + cy + 1]
+        b2, e2 = cell_start[base], cell_start[base + 1]
+    else:
+        e1 = cell_start[base + min(cy + 1, ncy - 1) + 1]
+    b3 = 0
+    e3 = 0
+    b4 = 0
+    e4 = 0
+    col = stencil_column(cx + 1, grid.ncx, grid.period_x > 0.0)
+    if col >= 0:
+        b3, e3, b4, e4 = column_slices(cell_start, col, cy, ncy, periodic_y)
+    return i + 1, e1, b2, e2, b3, e3, b4, e4
 
 
 @njit(cache=True, parallel=True)
-def assign_cells(
-    x: np.ndarray,
-    y: np.ndarray,
-    x_min: float,
-    y_min: float,
-    inv_cell: float,
-    ncx: int,
-    ncy: int,
-    cell: np.ndarray,
-) -> None:
+def assign_cells(x: np.ndarray, y: np.ndarray, grid: Grid, cell: np.ndarray) -> None:
     """Write the linear cell index cx ncy + cy of every particle into ``cell``."""
     for i in prange(x.size):
-        cx, cy = cell_coords(x[i], y[i], x_min, y_min, inv_cell, ncx, ncy)
-        cell[i] = cx * ncy + cy
+        cx, cy = cell_coords(x[i], y[i], grid)
+        cell[i] = cx * grid.ncy + cy
 
 
 @njit(cache=True)
@@ -150,13 +279,22 @@ def gather_rows(values: np.ndarray, order: np.ndarray, scratch: np.ndarray) -> N
 
 
 @njit(cache=True, parallel=True)
-def max_drift2(x: np.ndarray, y: np.ndarray, x_sort: np.ndarray, y_sort: np.ndarray) -> float:
-    """Largest squared displacement [m^2] since the last sort (NaN if a position or ``x_sort`` is NaN)."""
+def max_drift2(
+    x: np.ndarray,
+    y: np.ndarray,
+    x_sort: np.ndarray,
+    y_sort: np.ndarray,
+    period_x: float = 0.0,
+    period_y: float = 0.0,
+) -> float:
+    """Largest squared displacement [m^2] since the last sort (NaN if a position or ``x_sort`` is NaN); in a
+    periodic direction (period > 0) the displacement is the minimum image, so that a particle wrapped across
+    the seam has moved only its true distance."""
     d2_max = 0.0
     n_bad = 0
     for i in prange(x.size):
-        dx = x[i] - x_sort[i]
-        dy = y[i] - y_sort[i]
+        dx = minimum_image(x[i] - x_sort[i], period_x)
+        dy = minimum_image(y[i] - y_sort[i], period_y)
         d2 = dx * dx + dy * dy
         if d2 == d2:
             d2_max = max(d2_max, d2)
@@ -173,7 +311,8 @@ def column_stripes(cell_start: np.ndarray, ncx: int, ncy: int, stripes: np.ndarr
     of stripes, even and >= 2 when ncx >= 2; every stripe is at least one column wide. The symmetric pair
     loop of the scheme processes the even stripes in parallel, then the odd ones: a stripe writes only into
     its own columns and the first column of the next stripe, so two stripes of one parity never write the
-    same particle.
+    same particle. On a grid periodic in x the last stripe also writes column 0, stripe 0's: as the count is
+    even, the last stripe is odd and stripe 0 even, so they never run at the same time either.
     """
     n_max = min(stripes.size - 1, ncx)
     n_max -= n_max % 2
@@ -198,31 +337,35 @@ def column_stripes(cell_start: np.ndarray, ncx: int, ncy: int, stripes: np.ndarr
     return n_max
 
 
+@njit(cache=True, inline="always")
+def full_stencil_column(
+    cell_start: np.ndarray, cx: int, cy: int, d: int, grid: Grid
+) -> tuple[int, int, int, int]:
+    """Column cx + d - 1 (d = 0, 1, 2) of the 3 x 3 cells around cell (cx, cy), as the two slices of
+    ``column_slices``; both empty where the column is outside a grid not periodic in x."""
+    col = stencil_column(cx + d - 1, grid.ncx, grid.period_x > 0.0)
+    if col < 0:
+        return 0, 0, 0, 0
+    return column_slices(cell_start, col, cy, grid.ncy, grid.period_y > 0.0)
+
+
 @njit(cache=True, parallel=True)
 def count_neighbours(
-    x: np.ndarray,
-    y: np.ndarray,
-    cell_start: np.ndarray,
-    x_min: float,
-    y_min: float,
-    inv_cell: float,
-    ncx: int,
-    ncy: int,
-    radius: float,
-    counts: np.ndarray,
+    x: np.ndarray, y: np.ndarray, cell_start: np.ndarray, grid: Grid, radius: float, counts: np.ndarray
 ) -> None:
-    """Number of particles j != i with |r_i - r_j| < radius, for every (cell-sorted) particle i."""
+    """Number of particles j != i with |r_i - r_j| < radius (minimum image), for every (cell-sorted) i."""
     r2_max = radius * radius
     for i in prange(x.size):
-        cx, cy = cell_coords(x[i], y[i], x_min, y_min, inv_cell, ncx, ncy)
+        cx, cy = cell_coords(x[i], y[i], grid)
         n_i = 0
-        for col in range(max(cx - 1, 0), min(cx + 1, ncx - 1) + 1):
-            begin, end = column_slice(cell_start, col, cy, ncy)
-            for j in range(begin, end):
-                dx = x[i] - x[j]
-                dy = y[i] - y[j]
-                if j != i and dx * dx + dy * dy < r2_max:
-                    n_i += 1
+        for d in range(3):
+            slices = full_stencil_column(cell_start, cx, cy, d, grid)
+            for part in range(2):
+                for j in range(slices[2 * part], slices[2 * part + 1]):
+                    dx = minimum_image(x[i] - x[j], grid.period_x)
+                    dy = minimum_image(y[i] - y[j], grid.period_y)
+                    if j != i and dx * dx + dy * dy < r2_max:
+                        n_i += 1
         counts[i] = n_i
 
 
@@ -231,11 +374,7 @@ def fill_neighbour_pairs(
     x: np.ndarray,
     y: np.ndarray,
     cell_start: np.ndarray,
-    x_min: float,
-    y_min: float,
-    inv_cell: float,
-    ncx: int,
-    ncy: int,
+    grid: Grid,
     radius: float,
     offsets: np.ndarray,
     pair_j: np.ndarray,
@@ -243,20 +382,25 @@ def fill_neighbour_pairs(
     """Write the neighbours of particle i into ``pair_j[offsets[i]:offsets[i + 1]]`` (same loop as above)."""
     r2_max = radius * radius
     for i in prange(x.size):
-        cx, cy = cell_coords(x[i], y[i], x_min, y_min, inv_cell, ncx, ncy)
+        cx, cy = cell_coords(x[i], y[i], grid)
         k = offsets[i]
-        for col in range(max(cx - 1, 0), min(cx + 1, ncx - 1) + 1):
-            begin, end = column_slice(cell_start, col, cy, ncy)
-            for j in range(begin, end):
-                dx = x[i] - x[j]
-                dy = y[i] - y[j]
-                if j != i and dx * dx + dy * dy < r2_max:
-                    pair_j[k] = j
-                    k += 1
+        for d in range(3):
+            slices = full_stencil_column(cell_start, cx, cy, d, grid)
+            for part in range(2):
+                for j in range(slices[2 * part], slices[2 * part + 1]):
+                    dx = minimum_image(x[i] - x[j], grid.period_x)
+                    dy = minimum_image(y[i] - y[j], grid.period_y)
+                    if j != i and dx * dx + dy * dy < r2_max:
+                        pair_j[k] = j
+                        k += 1
 
 
 def neighbour_pairs(
-    x: np.ndarray, y: np.ndarray, radius: float, box: tuple[float, float, float, float] | None = None
+    x: np.ndarray,
+    y: np.ndarray,
+    radius: float,
+    box: tuple[float, float, float, float] | None = None,
+    periodic: tuple[bool, bool] = (False, False),
 ) -> tuple[np.ndarray, np.ndarray]:
     """All ordered pairs (i, j), i != j, closer than ``radius``, found with the cell-linked search.
 
@@ -269,7 +413,9 @@ def neighbour_pairs(
     radius : float
         Search radius [m].
     box : tuple of float, optional
-        Grid box (x_min, x_max, y_min, y_max); default: the points' bounding box.
+        Grid box (x_min, x_max, y_min, y_max); default: the points' bounding box. Required when periodic.
+    periodic : tuple of bool
+        Periodic in x, in y over ``box`` (the points must lie inside it); distances are minimum images.
 
     Returns
     -------
@@ -279,17 +425,19 @@ def neighbour_pairs(
     x = np.ascontiguousarray(x, dtype=np.float64)
     y = np.ascontiguousarray(y, dtype=np.float64)
     if box is None:
+        if any(periodic):
+            raise ValueError("a periodic search needs its box")
         box = (x.min(), x.max() + radius, y.min(), y.max() + radius)
-    grid = Grid.covering(box, radius)
+    grid = Grid.covering(box, radius, periodic)
     cell = np.empty(x.size, dtype=np.int64)
     cell_start = np.empty(grid.n_cells + 1, dtype=np.int64)
     order = np.empty(x.size, dtype=np.int64)
-    assign_cells(x, y, grid.x_min, grid.y_min, grid.inv_cell, grid.ncx, grid.ncy, cell)
+    assign_cells(x, y, grid, cell)
     counting_sort(cell, cell_start, np.empty(grid.n_cells, dtype=np.int64), order)
     xs = x[order]
     ys = y[order]
     counts = np.empty(x.size, dtype=np.int64)
-    args = (grid.x_min, grid.y_min, grid.inv_cell, grid.ncx, grid.ncy, float(radius))
+    args = (grid, float(radius))
     count_neighbours(xs, ys, cell_start, *args, counts)
     offsets = np.zeros(x.size + 1, dtype=np.int64)
     np.cumsum(counts, out=offsets[1:])

@@ -34,12 +34,26 @@ INTEGRATOR_VERLET = 1
 INTEGRATOR_IDS = {"symplectic": INTEGRATOR_SYMPLECTIC, "verlet": INTEGRATOR_VERLET}
 """Time integrators: kick-drift-kick (velocity Verlet) and Verlet with a periodic Euler step (Monaghan)."""
 
+SLIP_NO_SLIP = 0
+SLIP_FREE_SLIP = 1
+WALL_SLIP_IDS = {"no_slip": SLIP_NO_SLIP, "free_slip": SLIP_FREE_SLIP}
+"""Viscous wall conditions of Adami walls: the ghost velocity 2 v_w - <v_f> (no slip) or <v_f> (free slip)
+(Adami, Hu & Adams 2012, eqs. 22-23; ``scheme.adami_wall_state``)."""
+
+CORRECTION_NONE = 0
+CORRECTION_BONET_LOK = 1
+KERNEL_CORRECTION_IDS = {"none": CORRECTION_NONE, "bonet_lok": CORRECTION_BONET_LOK}
+"""Kernel-gradient corrections: none, or the first-order correction of Bonet & Lok (1999)
+(``scheme.kernel_correction_matrices``)."""
+
 OPTIONS: dict[str, dict[str, int]] = {
     "kernel": KERNEL_IDS,
     "eos": EOS_IDS,
     "boundary": BOUNDARY_IDS,
     "delta_sph": DELTA_IDS,
     "integrator": INTEGRATOR_IDS,
+    "wall_slip": WALL_SLIP_IDS,
+    "kernel_correction": KERNEL_CORRECTION_IDS,
 }
 """Every named option of ``SolverConfig``: option -> (name -> id)."""
 

@@ -18,7 +18,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numba
 import numpy as np
@@ -35,8 +35,9 @@ from .integrators import (
     StepControls,
     advance,
     set_body_kinematics,
+    wrap_positions,
 )
-from .layout import F_AUX_RHO, F_MASS, F_P, F_P_RHO2, F_RHO, F_VX, F_VY, F_X, F_Y, T_ID, T_KIND
+from .layout import F_AUX_RHO, F_MASS, F_P, F_P_RHO2, F_RHO, F_VX, F_VY, F_X, F_Y, FLUID, T_ID, T_KIND
 from .motion import body_state, pack_tables
 from .neighbours import CELL_SKIN, Grid
 from .numba_cache import source_digest
@@ -116,7 +117,11 @@ class _System:
         radius = config.support_radius
         n = self.fields.shape[1]
         self.domain = config.domain or default_domain(self.fields[F_X], self.fields[F_Y], radius)
-        self.grid = Grid.with_skin(self.domain, radius)
+        self.periodic = config.periodic
+        self.grid = Grid.with_skin(self.domain, radius, config.periodic)
+        if any(config.periodic):
+            _check_periodic_walls(self.fields, self.tags, self.domain, config.periodic)
+            wrap_positions(self.fields, self.tags[T_KIND], self.grid)
         self.buffers = make_sort_buffers(
             n, self.grid, 0.5 * CELL_SKIN * radius, numba.get_num_threads(), radius
         )
@@ -140,6 +145,8 @@ class _System:
             delta_id=option_id("delta_sph", config.delta_sph),
             delta=config.delta_coefficient,
             boundary_id=option_id("boundary", config.boundary),
+            slip_id=option_id("wall_slip", config.wall_slip),
+            correction_id=option_id("kernel_correction", config.kernel_correction),
             gradient_factor=config.faults.gradient_factor,
             pressure_one_side=config.faults.pressure_one_side,
             wall_hydrostatic=config.faults.wall_hydrostatic,
@@ -170,6 +177,21 @@ class _System:
             dt_log,
             self.crossed,
         )
+
+
+def _check_periodic_walls(
+    fields: np.ndarray, tags: np.ndarray, domain: tuple[float, ...], periodic: tuple[bool, bool]
+) -> None:
+    """ValueError naming ``domain`` when a wall or body particle lies outside the box in a periodic
+    direction (they are never wrapped, and the cells of a periodic grid tile only the box)."""
+    solid = tags[T_KIND] != FLUID
+    for axis, (row, low, high) in enumerate(((F_X, domain[0], domain[1]), (F_Y, domain[2], domain[3]))):
+        values = fields[row][solid]
+        if periodic[axis] and values.size and (values.min() < low or values.max() >= high):
+            raise ValueError(
+                f"domain: wall and body particles must lie inside the periodic range [{low:g}, {high:g}) "
+                f"of {'xy'[axis]}"
+            )
 
 
 def _set_given_density(fields: np.ndarray, rho: np.ndarray, config: SolverConfig) -> None:
@@ -225,8 +247,10 @@ def advance_bodies_to(system: _System, t: float) -> None:
 
 
 def _warm_up(config: SolverConfig) -> float:
-    """Compile (or load from cache) the numba code on a tiny system; returns the time taken [s]."""
+    """Compile (or load from cache) the numba code on a tiny system; returns the time taken [s]. The tiny
+    system is not periodic (periodicity is a value of the grid, not a type, so the same code is compiled)."""
     start = time.perf_counter()
+    config = replace(config, periodic=(False, False))
     dx = config.dx
     fluid = FluidParticles(np.array([0.5, 1.5, 0.5, 1.5]) * dx, np.array([0.5, 0.5, 1.5, 1.5]) * dx)
     walls = WallParticles(np.array([0.5, 1.5]) * dx, np.array([-0.5, -0.5]) * dx)
@@ -354,6 +378,7 @@ def run(
             config.density_band,
             config.density_band_fraction,
             system.domain,
+            config.periodic,
         )
         if reason is not None:
             stop_reason = reason

@@ -7,13 +7,16 @@ One evaluation, as the integrators call it, is
    that neighbours are contiguous in memory, and list each particle's half-stencil neighbours within the
    support plus the skin (``build_pair_lists``);
 2. ``equation_of_state``: p = p(rho) for the fluid (and for dynamic-boundary walls);
-3. wall state: for ``"adami"`` walls, ``adami_wall_state`` extrapolates pressure, density and a no-slip
-   velocity from the fluid onto every wall and body particle (Adami, Hu & Adams 2012); for ``"dynamic"``
-   walls (Crespo, Gomez-Gesteira & Dalrymple 2007) the wall particles keep their own, integrated density;
+3. wall state: for ``"adami"`` walls, ``adami_wall_state`` extrapolates pressure, density and a no-slip or
+   free-slip ghost velocity from the fluid onto every wall and body particle (Adami, Hu & Adams 2012); for
+   ``"dynamic"`` walls (Crespo, Gomez-Gesteira & Dalrymple 2007) the wall particles keep their own,
+   integrated density; then, with ``kernel_correction="bonet_lok"``, ``kernel_correction_matrices`` gives
+   every fluid particle its correction matrix L_i (Bonet & Lok 1999);
 4. ``compute_rates``: ONE pass over the pairs that sums, each pair once for both of its particles (the
    functions of ``reference_solver.equations``, in ``pair_rates``), the continuity equation, the symmetric
    pressure force, Monaghan's artificial viscosity, the optional laminar viscosity of Morris et al. and the
-   optional delta-SPH density diffusion, then adds gravity.
+   optional delta-SPH density diffusion (the gradient terms with the pair's corrected gradient
+   (L_i + L_j) / 2 grad W_ij when the correction is on), then adds gravity and the body force.
 
 Particle data live in two 2D arrays whose rows are the fields (so that sorting is one gather): ``fields``
 (float64, rows ``F_*``) and ``tags`` (int64, rows ``T_*``), laid out in ``reference_solver.layout``. Particle
@@ -21,10 +24,16 @@ kinds follow the results format: 0 fluid, 1 fixed wall, 2 moving body. Each loop
 (``prange``) and writes only the entries of its own particle i, so there are no races, except the pair loop,
 which writes both particles of a pair and is made race-free by its column stripes (``compute_rates``).
 
+Periodic boundaries (``SolverConfig.periodic``) live in the grid (``neighbours.Grid``): every stage reads
+its neighbours through the wrapped stencils of ``neighbours.half_stencil`` / ``full_stencil_column`` and
+measures r_ij as the minimum image, so the pair lists, the Adami wall state and the pair loop all see across
+the seam; with the options off these are the clamped stencils and plain differences of before.
+
 Walls and bodies enter the fluid's equations as neighbours j with the pressure p_j and density rho_j of their
 boundary model. In the continuity equation their velocity is the prescribed wall velocity (zero for fixed
 walls); in the viscous terms (artificial and laminar) it is ``F_WVX``, ``F_WVY``: the no-slip ghost velocity
-2 v_w - <v_f> of Adami et al. (2012, eq. 23), or the wall velocity itself for dynamic boundaries. Delta-SPH
+2 v_w - <v_f> of Adami et al. (2012, eq. 23) or the free-slip one <v_f> (``SolverConfig.wall_slip``), or
+the wall velocity itself for dynamic boundaries. Delta-SPH
 diffusion acts between fluid particles only, so walls neither receive nor lose mass through it.
 """
 
@@ -51,6 +60,8 @@ from .layout import (
     F_AX,
     F_AY,
     F_DRHO,
+    F_L11,
+    F_L22,
     F_MASS,
     F_P,
     F_P_RHO2,
@@ -69,13 +80,22 @@ from .neighbours import (
     Grid,
     assign_cells,
     cell_coords,
-    column_slice,
     column_stripes,
     counting_sort,
+    full_stencil_column,
     gather_rows,
+    half_stencil,
     max_drift2,
+    minimum_image,
 )
-from .options import BOUNDARY_ADAMI, BOUNDARY_DYNAMIC, DELTA_FOURTAKAS, DELTA_NONE
+from .options import (
+    BOUNDARY_ADAMI,
+    BOUNDARY_DYNAMIC,
+    CORRECTION_NONE,
+    DELTA_FOURTAKAS,
+    DELTA_NONE,
+    SLIP_FREE_SLIP,
+)
 
 
 class SchemeParams(NamedTuple):
@@ -100,6 +120,10 @@ class SchemeParams(NamedTuple):
     delta_id: int
     delta: float
     boundary_id: int
+    slip_id: int
+    """Viscous wall condition of Adami walls (``options.WALL_SLIP_IDS``)."""
+    correction_id: int
+    """Kernel-gradient correction (``options.KERNEL_CORRECTION_IDS``)."""
     gradient_factor: float
     """Planted fault (``config.Faults``): factor on dW/dr, 1 in the correct solver."""
     pressure_one_side: bool
@@ -170,12 +194,12 @@ def sort_particles(fields: np.ndarray, tags: np.ndarray, grid: Grid, buffers: So
     """Stage 1: reorder every particle array by cell, if a particle has moved more than ``buffers.max_drift``
     since the last sort (or at the first call); ``buffers.cell_start`` then indexes the cells and
     ``buffers.stripes`` the column stripes of the pair loop."""
-    drift2 = max_drift2(fields[F_X], fields[F_Y], fields[F_X_SORT], fields[F_Y_SORT])
+    drift2 = max_drift2(
+        fields[F_X], fields[F_Y], fields[F_X_SORT], fields[F_Y_SORT], grid.period_x, grid.period_y
+    )
     if drift2 <= buffers.max_drift * buffers.max_drift and buffers.n_stripes[1] > 0:
         return
-    assign_cells(
-        fields[F_X], fields[F_Y], grid.x_min, grid.y_min, grid.inv_cell, grid.ncx, grid.ncy, buffers.cell
-    )
+    assign_cells(fields[F_X], fields[F_Y], grid, buffers.cell)
     counting_sort(buffers.cell, buffers.cell_start, buffers.cursor, buffers.order)
     gather_rows(fields, buffers.order, buffers.scratch_fields)
     gather_rows(tags, buffers.order, buffers.scratch_tags)
@@ -211,24 +235,17 @@ def build_pair_lists(
     (Verlet 1967), so the pair loop reads about 14 listed candidates per particle instead of the 40 of its
     cells.
     """
-    ncx = grid.ncx
-    ncy = grid.ncy
     r2_list = list_radius * list_radius
     n_full = 0
     for i in prange(x.size):
-        cx, cy = cell_coords(x[i], y[i], grid.x_min, grid.y_min, grid.inv_cell, ncx, ncy)
+        cx, cy = cell_coords(x[i], y[i], grid)
+        slices = half_stencil(cell_start, i, cx, cy, grid)
         base = i * PAIRS_PER_PARTICLE
         count = 0
-        for part in range(2):
-            if part == 0:
-                begin, end = i + 1, cell_start[cx * ncy + min(cy + 1, ncy - 1) + 1]
-            elif cx + 1 < ncx:
-                begin, end = column_slice(cell_start, cx + 1, cy, ncy)
-            else:
-                break
-            for j in range(begin, end):
-                rx = x[i] - x[j]
-                ry = y[i] - y[j]
+        for part in range(4):
+            for j in range(slices[2 * part], slices[2 * part + 1]):
+                rx = minimum_image(x[i] - x[j], grid.period_x)
+                ry = minimum_image(y[i] - y[j], grid.period_y)
                 if rx * rx + ry * ry < r2_list:
                     if count < PAIRS_PER_PARTICLE:
                         pair_j[base + count] = j
@@ -286,8 +303,16 @@ def adami_wall_state(
       e.g. at a free surface along a rising gate, would pull the fluid into the wall, as the clamp rho >= rho0
       of dynamic boundaries prevents for those (Crespo et al. 2015). Without it, fluid went through the
       3 cm gate of the ``gate_transfer`` case at dx = 2 cm near the upstream free surface;
-    * ghost velocity for the viscous terms 2 v_w - sum_f v_f W_wf / sum_f W_wf (eqs. 22-23), v_w the
-      prescribed wall velocity.
+    * ghost velocity for the viscous terms: with ``wall_slip="no_slip"`` 2 v_w - <v_f>, v_w the prescribed
+      wall velocity and <v_f> = sum_f v_f W_wf / sum_f W_wf the fluid velocity extrapolated to the wall
+      (eqs. 22-23), so that the velocity difference of a fluid-wall pair is that across a wall at rest
+      relative to v_w. With ``"free_slip"`` the ghost velocity is <v_f> itself (eq. 22 without the
+      reflection of eq. 23): the wall moves with the fluid next to it, u_ab = v_a - <v_f> vanishes for a
+      uniform flow along the wall, and the wall exerts no viscous (laminar or artificial) force on it; the
+      pressure term alone keeps the fluid out. Adami et al. write the no-slip condition; this free slip is
+      the solver's reading of it (their extrapolation without the reflection), which needs no wall
+      normals. In a flow sheared near the wall v_a - <v_f> is of order dx du/dn, a residual stress that
+      vanishes as dx -> 0.
 
     A wall particle with no fluid near it gets p_w = 0, rho_w = rho0 and its own velocity.
 
@@ -307,24 +332,25 @@ def adami_wall_state(
         sum_ry = 0.0
         sum_vx = 0.0
         sum_vy = 0.0
-        cx, cy = cell_coords(xw, yw, grid.x_min, grid.y_min, grid.inv_cell, grid.ncx, grid.ncy)
-        for col in range(max(cx - 1, 0), min(cx + 1, grid.ncx - 1) + 1):
-            begin, end = column_slice(cell_start, col, cy, grid.ncy)
-            for f in range(begin, end):
-                if kind[f] != FLUID:
-                    continue
-                rx = xw - x[f]
-                ry = yw - y[f]
-                r2 = rx * rx + ry * ry
-                if r2 >= r2_max:
-                    continue
-                wwf = kernel_w(prm.kernel_id, math.sqrt(r2), h, prm.dim)
-                sum_w += wwf
-                sum_pw += p[f] * wwf
-                sum_rx += rho[f] * rx * wwf
-                sum_ry += rho[f] * ry * wwf
-                sum_vx += vx[f] * wwf
-                sum_vy += vy[f] * wwf
+        cx, cy = cell_coords(xw, yw, grid)
+        for d in range(3):
+            slices = full_stencil_column(cell_start, cx, cy, d, grid)
+            for part in range(2):
+                for f in range(slices[2 * part], slices[2 * part + 1]):
+                    if kind[f] != FLUID:
+                        continue
+                    rx = minimum_image(xw - x[f], grid.period_x)
+                    ry = minimum_image(yw - y[f], grid.period_y)
+                    r2 = rx * rx + ry * ry
+                    if r2 >= r2_max:
+                        continue
+                    wwf = kernel_w(prm.kernel_id, math.sqrt(r2), h, prm.dim)
+                    sum_w += wwf
+                    sum_pw += p[f] * wwf
+                    sum_rx += rho[f] * rx * wwf
+                    sum_ry += rho[f] * ry * wwf
+                    sum_vx += vx[f] * wwf
+                    sum_vy += vy[f] * wwf
         if sum_w > 0.0:
             sum_rx *= prm.wall_hydrostatic
             sum_ry *= prm.wall_hydrostatic
@@ -335,14 +361,92 @@ def adami_wall_state(
             p[w] = pw
             rho[w] = rho_w
             p_rho2[w] = pw / (rho_w * rho_w)
-            wvx[w] = 2.0 * vx[w] - sum_vx / sum_w
-            wvy[w] = 2.0 * vy[w] - sum_vy / sum_w
+            if prm.slip_id == SLIP_FREE_SLIP:
+                wvx[w] = sum_vx / sum_w
+                wvy[w] = sum_vy / sum_w
+            else:
+                wvx[w] = 2.0 * vx[w] - sum_vx / sum_w
+                wvy[w] = 2.0 * vy[w] - sum_vy / sum_w
         else:
             p[w] = 0.0
             p_rho2[w] = 0.0
             rho[w] = prm.rho0
             wvx[w] = vx[w]
             wvy[w] = vy[w]
+
+
+BONET_LOK_MIN_DET = 0.1
+"""Below this determinant of M_i the Bonet & Lok correction falls back to L_i = I. M_i is about the identity
+for a full support on a regular lattice (det 1.02 with the cubic spline at h = 1.3 dx); the top row of a flat
+free surface has det 0.39, the row below 0.90, and no particle of a square free block falls back: only
+particles that have lost most of their support (splashes, a particle with one or two neighbours) do, where
+inverting M_i would amplify the gradient without bound."""
+
+
+@njit(cache=True, parallel=True)
+def kernel_correction_matrices(
+    x: np.ndarray,
+    y: np.ndarray,
+    rho: np.ndarray,
+    mass: np.ndarray,
+    kind: np.ndarray,
+    x_sort: np.ndarray,
+    y_sort: np.ndarray,
+    cell_start: np.ndarray,
+    grid: Grid,
+    prm: SchemeParams,
+    lmat: np.ndarray,
+) -> None:
+    """Stage 3b (``kernel_correction="bonet_lok"``): the correction matrix L_i of every particle.
+
+    For a fluid particle i, over all its neighbours j (fluid, wall, body) with volumes V_j = m_j / rho_j
+    (Bonet & Lok 1999, Comput. Methods Appl. Mech. Engrg. 180, 97, sec. 3.2):
+
+        M_i = sum_j V_j grad_i W_ij (x) r_ji,    (M_i)_ab = sum_j V_j (-dW/dr / r) r_ij,a r_ij,b,
+        L_i = M_i^-1,
+
+    so that the corrected gradient sum_j V_j (f_j - f_i) L_i grad_i W_ij of a linear field f is exact. M_i is
+    symmetric, so L_i is. Where det M_i < ``BONET_LOK_MIN_DET`` (near-singular, a particle with most of its
+    support missing), and for wall and body particles, L_i = I. ``lmat`` rows are L11, L12, L21, L22. M_i is
+    built from the true kernel derivative, so a planted ``gradient_factor`` still acts on the corrected
+    gradient. The same (wrapped) cells as the pair loop are read, every neighbour of i once, and only i's
+    entries are written: a gather, free of races.
+    """
+    h = prm.h
+    r2_max = (kernel_radius(prm.kernel_id) * h) ** 2
+    r2_min = 1e-12 * h * h
+    for i in prange(x.size):
+        l11 = 1.0
+        l12 = 0.0
+        l22 = 1.0
+        if kind[i] == FLUID:
+            cx, cy = cell_coords(x_sort[i], y_sort[i], grid)
+            m11 = 0.0
+            m12 = 0.0
+            m22 = 0.0
+            for d in range(3):
+                slices = full_stencil_column(cell_start, cx, cy, d, grid)
+                for part in range(2):
+                    for j in range(slices[2 * part], slices[2 * part + 1]):
+                        rx = minimum_image(x[i] - x[j], grid.period_x)
+                        ry = minimum_image(y[i] - y[j], grid.period_y)
+                        r2 = rx * rx + ry * ry
+                        if r2 >= r2_max or r2 < r2_min:
+                            continue
+                        r = math.sqrt(r2)
+                        f = -mass[j] / rho[j] * kernel_dwdr(prm.kernel_id, r, h, prm.dim) / r
+                        m11 += f * rx * rx
+                        m12 += f * rx * ry
+                        m22 += f * ry * ry
+            det = m11 * m22 - m12 * m12
+            if det >= BONET_LOK_MIN_DET:
+                l11 = m22 / det
+                l12 = -m12 / det
+                l22 = m11 / det
+        lmat[0, i] = l11
+        lmat[1, i] = l12
+        lmat[2, i] = l12
+        lmat[3, i] = l22
 
 
 @njit(cache=True, parallel=True)
@@ -377,6 +481,10 @@ def pair_rates(
     m_b: float,
     fluid_b: bool,
     prm: SchemeParams,
+    c11: float,
+    c12: float,
+    c21: float,
+    c22: float,
 ) -> tuple[float, float, float, float, float, float]:
     """The terms of ``compute_rates`` for one pair, a fluid particle a and a neighbour b, for both of them.
 
@@ -385,6 +493,13 @@ def pair_rates(
     contributions to the rates of a and of b. Every term is antisymmetric in the pair up to the neighbour's
     mass (grad_b W_ba = -grad_a W_ab, v_ba = -v_ab), so a pair is evaluated once; b's acceleration and its
     diffusion term are meaningful only when b is fluid, its continuity term also for a dynamic wall.
+
+    With a kernel correction (``prm.correction_id``), grad_a W_ab is replaced in the gradient terms
+    (continuity, pressure, artificial viscosity) by C grad_a W_ab, C = (c11 c12; c21 c22) = (L_a + L_b) / 2
+    (``kernel_correction_matrices``): the same matrix for both particles of the pair, so the corrected
+    gradient stays antisymmetric, the pair is still evaluated once, and the pressure and viscous forces
+    still conserve linear momentum exactly (angular momentum only approximately). The laminar viscosity
+    and the density diffusion, Laplacians written with dW/dr, keep the uncorrected kernel derivative.
     """
     h = prm.h
     eta2 = 0.01 * h * h
@@ -393,6 +508,8 @@ def pair_rates(
     dwdr_r = dwdr / r
     dwx = dwdr_r * rx
     dwy = dwdr_r * ry
+    if prm.correction_id != CORRECTION_NONE:
+        dwx, dwy = c11 * dwx + c12 * dwy, c21 * dwx + c22 * dwy
     cont = continuity_rate(1.0, vx_ab, vy_ab, dwx, dwy)
     pj_a = p_rho2_b
     pj_b = p_rho2_a
@@ -447,17 +564,23 @@ def pairs_in_range(
     wvx: np.ndarray,
     wvy: np.ndarray,
     kind: np.ndarray,
+    lmat: np.ndarray,
     prm: SchemeParams,
+    period_x: float,
+    period_y: float,
     ax: np.ndarray,
     ay: np.ndarray,
     drho: np.ndarray,
 ) -> tuple[float, float, float]:
     """Every pair (i, j) within the support, j in [begin, end) or, when ``listed``, j in pair_j[begin:end]:
-    adds j's share to the arrays and returns i's (d rho_i, dv_i (x, y)), which the caller adds once."""
+    adds j's share to the arrays and returns i's (d rho_i, dv_i (x, y)), which the caller adds once.
+    r_ij is the minimum image in a periodic direction (``period_x``, ``period_y`` > 0); ``lmat`` holds the
+    kernel-correction matrices, read only when the correction is on."""
     h = prm.h
     r2_max = (kernel_radius(prm.kernel_id) * h) ** 2
     r2_min = 1e-12 * h * h
     dynamic = prm.boundary_id == BOUNDARY_DYNAMIC
+    corrected = prm.correction_id != CORRECTION_NONE
     xi = x[i]
     yi = y[i]
     fluid_i = kind[i] == FLUID
@@ -466,12 +589,21 @@ def pairs_in_range(
     ay_i = 0.0
     for k in range(begin, end):
         j = pair_j[k] if listed else k
-        rx = xi - x[j]
-        ry = yi - y[j]
+        rx = minimum_image(xi - x[j], period_x)
+        ry = minimum_image(yi - y[j], period_y)
         r2 = rx * rx + ry * ry
         if r2 >= r2_max or r2 < r2_min:
             continue
         fluid_j = kind[j] == FLUID
+        c11 = 1.0
+        c12 = 0.0
+        c21 = 0.0
+        c22 = 1.0
+        if corrected:
+            c11 = 0.5 * (lmat[0, i] + lmat[0, j])
+            c12 = 0.5 * (lmat[1, i] + lmat[1, j])
+            c21 = 0.5 * (lmat[2, i] + lmat[2, j])
+            c22 = 0.5 * (lmat[3, i] + lmat[3, j])
         if fluid_i:
             if fluid_j:
                 ux = vx[i] - vx[j]
@@ -481,7 +613,7 @@ def pairs_in_range(
                 uy = vy[i] - wvy[j]
             d_a, d_b, ax_a, ay_a, ax_b, ay_b = pair_rates(
                 rx, ry, r2, vx[i] - vx[j], vy[i] - vy[j], ux, uy, rho[i], rho[j], p_rho2[i], p_rho2[j],
-                mass[i], mass[j], fluid_j, prm,
+                mass[i], mass[j], fluid_j, prm, c11, c12, c21, c22,
             )  # fmt: skip
             drho_i += d_a
             ax_i += ax_a
@@ -495,7 +627,7 @@ def pairs_in_range(
         elif fluid_j:  # i a wall or body particle: the fluid particle j is side a, r_ji = -r_ij
             d_a, d_b, ax_a, ay_a, ax_b, ay_b = pair_rates(
                 -rx, -ry, r2, vx[j] - vx[i], vy[j] - vy[i], vx[j] - wvx[i], vy[j] - wvy[i], rho[j], rho[i],
-                p_rho2[j], p_rho2[i], mass[j], mass[i], False, prm,
+                p_rho2[j], p_rho2[i], mass[j], mass[i], False, prm, c11, c12, c21, c22,
             )  # fmt: skip
             ax[j] += ax_a
             ay[j] += ay_a
@@ -517,6 +649,7 @@ def compute_rates(
     wvx: np.ndarray,
     wvy: np.ndarray,
     kind: np.ndarray,
+    lmat: np.ndarray,
     x_sort: np.ndarray,
     y_sort: np.ndarray,
     cell_start: np.ndarray,
@@ -551,13 +684,15 @@ def compute_rates(
     Each pair is evaluated once (``pair_rates``): particle i of cell (cx, cy) (its cell at the last sort,
     from ``x_sort``, ``y_sort``) meets the later particles of its own cell and those of the cells (cx, cy + 1)
     and (cx + 1, cy - 1 .. cy + 1), a half stencil that visits every neighbouring cell pair once, two slices
-    of the column-major order; it adds j's share to j. The loop runs over the column stripes of
-    ``neighbours.column_stripes`` (each a contiguous range of particles), the even ones in parallel, then the
-    odd ones: a stripe writes only into its own columns and the first column of the next, so no two threads
-    write one particle. With ``listed`` the candidates j of i are its pair list of the last sort
-    (``build_pair_lists``, the same half stencil) instead of its cells' particles.
+    of the column-major order (four where the stencil wraps, ``neighbours.half_stencil``); it adds j's share
+    to j. The loop runs over the column stripes of ``neighbours.column_stripes`` (each a contiguous range of
+    particles), the even ones in parallel, then the odd ones: a stripe writes only into its own columns and
+    the first column of the next, so no two threads write one particle. Periodic in x, the last stripe also
+    writes column 0, the first column of stripe 0: the number of stripes is even, so the last stripe is odd
+    and runs in the second phase, stripe 0 in the first, and the wrap adds no race. With ``listed`` the
+    candidates j of i are its pair list of the last sort (``build_pair_lists``, the same half stencil)
+    instead of its cells' particles. ``lmat`` holds the kernel-correction matrices (read only when on).
     """
-    ncx = grid.ncx
     ncy = grid.ncy
     for i in prange(x.size):
         if kind[i] == FLUID:
@@ -572,27 +707,25 @@ def compute_rates(
                     base = i * PAIRS_PER_PARTICLE
                     d_i, ax_i, ay_i = pairs_in_range(
                         i, base, base + n_pairs[i], True, pair_j, x, y, vx, vy, rho, p_rho2, mass, wvx, wvy,
-                        kind, prm, ax, ay, drho,
+                        kind, lmat, prm, grid.period_x, grid.period_y, ax, ay, drho,
                     )  # fmt: skip
                 else:
-                    cx, cy = cell_coords(
-                        x_sort[i], y_sort[i], grid.x_min, grid.y_min, grid.inv_cell, ncx, ncy
-                    )
-                    # own cell after i, then the cell above: contiguous in the column-major order
-                    end = cell_start[cx * ncy + min(cy + 1, ncy - 1) + 1]
-                    d_i, ax_i, ay_i = pairs_in_range(
-                        i, i + 1, end, False, pair_j, x, y, vx, vy, rho, p_rho2, mass, wvx, wvy, kind, prm,
-                        ax, ay, drho,
-                    )  # fmt: skip
-                    if cx + 1 < ncx:
-                        begin, end = column_slice(cell_start, cx + 1, cy, ncy)
-                        d, dvx, dvy = pairs_in_range(
-                            i, begin, end, False, pair_j, x, y, vx, vy, rho, p_rho2, mass, wvx, wvy, kind,
-                            prm, ax, ay, drho,
-                        )  # fmt: skip
-                        d_i += d
-                        ax_i += dvx
-                        ay_i += dvy
+                    cx, cy = cell_coords(x_sort[i], y_sort[i], grid)
+                    slices = half_stencil(cell_start, i, cx, cy, grid)
+                    d_i = 0.0
+                    ax_i = 0.0
+                    ay_i = 0.0
+                    for part in range(4):
+                        begin = slices[2 * part]
+                        end = slices[2 * part + 1]
+                        if begin < end:
+                            d, dvx, dvy = pairs_in_range(
+                                i, begin, end, False, pair_j, x, y, vx, vy, rho, p_rho2, mass, wvx, wvy,
+                                kind, lmat, prm, grid.period_x, grid.period_y, ax, ay, drho,
+                            )  # fmt: skip
+                            d_i += d
+                            ax_i += dvx
+                            ay_i += dvy
                 drho[i] += d_i
                 if kind[i] == FLUID:
                     ax[i] += ax_i
@@ -643,6 +776,21 @@ def evaluate_rates(
         )
     else:
         dynamic_wall_state(fields[v_row], fields[v_row + 1], fields[F_WVX], fields[F_WVY], kind)
+    lmat = fields[F_L11 : F_L22 + 1]
+    if prm.correction_id != CORRECTION_NONE:
+        kernel_correction_matrices(
+            fields[F_X],
+            fields[F_Y],
+            fields[rho_row],
+            fields[F_MASS],
+            kind,
+            fields[F_X_SORT],
+            fields[F_Y_SORT],
+            buffers.cell_start,
+            grid,
+            prm,
+            lmat,
+        )
     compute_rates(
         fields[F_X],
         fields[F_Y],
@@ -654,6 +802,7 @@ def evaluate_rates(
         fields[F_WVX],
         fields[F_WVY],
         kind,
+        lmat,
         fields[F_X_SORT],
         fields[F_Y_SORT],
         buffers.cell_start,

@@ -67,7 +67,7 @@ def test_counting_sort_is_a_stable_permutation_by_cell():
     y = rng.uniform(0.0, 1.0, 500)
     grid = Grid.covering((0.0, 1.0, 0.0, 1.0), 0.1)
     cell = np.empty(500, dtype=np.int64)
-    assign_cells(x, y, grid.x_min, grid.y_min, grid.inv_cell, grid.ncx, grid.ncy, cell)
+    assign_cells(x, y, grid, cell)
     cell_start = np.empty(grid.n_cells + 1, dtype=np.int64)
     order = np.empty(500, dtype=np.int64)
     counting_sort(cell, cell_start, np.empty(grid.n_cells, dtype=np.int64), order)
