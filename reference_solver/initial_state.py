@@ -7,7 +7,10 @@ particle's density is that of the exact hydrostatic balance dp/dd = rho(p) |g| a
 free surface (``hydrostatic_depth``, ``eos.compressible_hydrostatic_density``), and a fluid particle's mass
 is rho dx^dim, so that its volume m / rho is the lattice's dx^dim. Both are needed for the start to be an
 equilibrium of the symmetric SPH force: with m = rho0 dx^dim or p = rho0 |g| d the pressure force falls
-short of gravity by (rho - rho0) / rho and more, growing with depth (docs/still_water.md).
+short of gravity by (rho - rho0) / rho and more, growing with depth (docs/still_water.md). Every particle
+also records its lattice volume (``F_VOLUME``: dx^dim, a body's spacing^dim); with Adami walls the wall state
+gives each wall and body particle the mass rho_w V at every evaluation (``scheme.adami_wall_state``), so that
+the wall too has the fluid's volume.
 """
 
 from __future__ import annotations
@@ -32,6 +35,7 @@ from .layout import (
     F_X0,
     F_Y,
     F_Y0,
+    F_VOLUME,
     FLUID,
     N_FIELDS,
     N_TAGS,
@@ -131,6 +135,7 @@ def initial_arrays(setup: Setup, config: SolverConfig) -> InitialArrays:
     fields[F_Y] = np.concatenate(parts_y)
     fields[F_VX, :n_fluid] = setup.fluid.vx
     fields[F_VY, :n_fluid] = setup.fluid.vy
+    fields[F_VOLUME, : n_fluid + walls.x.size] = dx**dim
     fields[F_MASS, : n_fluid + walls.x.size] = rho0 * dx**dim
     tags[T_KIND, n_fluid : n_fluid + walls.x.size] = WALL
     tags[T_BODY] = -1
@@ -140,6 +145,7 @@ def initial_arrays(setup: Setup, config: SolverConfig) -> InitialArrays:
         end = start + body.x.size
         tags[T_KIND, start:end] = BODY
         tags[T_BODY, start:end] = b
+        fields[F_VOLUME, start:end] = body.spacing**dim
         fields[F_MASS, start:end] = rho0 * body.spacing**dim
         fields[F_X0, start:end] = body.x
         fields[F_Y0, start:end] = body.y

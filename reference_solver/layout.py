@@ -33,12 +33,14 @@ F_Y0 = 16
 F_P_RHO2 = 17
 F_X_SORT = 18
 F_Y_SORT = 19
-N_FIELDS = 20
+F_VOLUME = 20
+N_FIELDS = 21
 """Rows of ``fields``: position, velocity, density; the integrator's auxiliary copies of velocity and density
 (``F_AUX_*``); the rates (for walls ``F_AX``, ``F_AY`` hold the wall's own acceleration); pressure; mass; the
 walls' viscous velocity; a body particle's position at zero displacement; p / rho^2, computed once per
 particle for the pressure force; the position at the last cell sort (``F_X_SORT``, ``F_Y_SORT``; unused before
-the first sort), from which the scheme decides when to sort again."""
+the first sort), from which the scheme decides when to sort again; a particle's lattice volume
+(``F_VOLUME``: dx^dim, a body's spacing^dim), from which the Adami wall state sets a wall particle's mass."""
 
 T_KIND = 0
 T_BODY = 1

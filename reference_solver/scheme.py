@@ -54,6 +54,7 @@ from .layout import (
     F_MASS,
     F_P,
     F_P_RHO2,
+    F_VOLUME,
     F_WVX,
     F_WVY,
     F_X,
@@ -262,6 +263,8 @@ def adami_wall_state(
     rho: np.ndarray,
     p: np.ndarray,
     p_rho2: np.ndarray,
+    mass: np.ndarray,
+    volume: np.ndarray,
     awx: np.ndarray,
     awy: np.ndarray,
     wvx: np.ndarray,
@@ -271,13 +274,20 @@ def adami_wall_state(
     grid: Grid,
     prm: SchemeParams,
 ) -> None:
-    """Stage 3 (Adami walls): pressure, density and no-slip velocity of every wall and body particle w.
+    """Stage 3 (Adami walls): pressure, density, mass and no-slip velocity of every wall and body particle w.
 
     Over the fluid particles f within the support of w (Adami, Hu & Adams 2012, J. Comput. Phys. 231, 7057):
 
     * p_w = [sum_f p_f W_wf + (g - a_w) . sum_f rho_f r_wf W_wf] / sum_f W_wf (eq. 27,
       ``equations.adami_wall_pressure``), a_w the wall's acceleration (``awx``, ``awy``);
-    * rho_w = rho(p_w) through the inverse EOS (eq. 28);
+    * rho_w = rho(p_w) through the inverse EOS (eq. 28), and the mass m_w = rho_w V_w with V_w the wall
+      particle's lattice volume (``F_VOLUME``, dx^dim), the volume of the fluid particles it mirrors. Adami
+      et al. give p_w and rho_w; the mass is this solver's: the symmetric pressure force of a fluid particle
+      i, -sum_j m_j (p_i / rho_i^2 + p_j / rho_j^2) grad_i W_ij, cancels its own p_i term only if the masses
+      m_j = rho_j V_j are continuous across the wall. With a fixed wall mass rho0 V_w the fluid next to the
+      wall is pulled into it by about (p_i / rho_i) (rho_w - rho0) / (rho_w h), which grows as 1 / dx
+      (-0.15 g, -0.31 g, -0.62 g in the bed row of 0.9 m of water at dx = 0.05, 0.025, 0.0125 m;
+      docs/still_water.md);
     * p_w is clipped at zero (a choice of this solver, not of the paper): a negative extrapolated pressure,
       e.g. at a free surface along a rising gate, would pull the fluid into the wall, as the clamp rho >= rho0
       of dynamic boundaries prevents for those (Crespo et al. 2015). Without it, fluid went through the
@@ -285,7 +295,7 @@ def adami_wall_state(
     * ghost velocity for the viscous terms 2 v_w - sum_f v_f W_wf / sum_f W_wf (eqs. 22-23), v_w the
       prescribed wall velocity.
 
-    A wall particle with no fluid near it gets p_w = 0, rho_w = rho0 and its own velocity.
+    A wall particle with no fluid near it gets p_w = 0, rho_w = rho0, m_w = rho0 V_w and its own velocity.
 
     The sums run over all fluid particles within the support, so a body thinner than the support (a gate
     plate with water on both faces) extrapolates from both faces.
@@ -329,12 +339,14 @@ def adami_wall_state(
             p[w] = pw
             rho[w] = rho_w
             p_rho2[w] = pw / (rho_w * rho_w)
+            mass[w] = rho_w * volume[w]
             wvx[w] = 2.0 * vx[w] - sum_vx / sum_w
             wvy[w] = 2.0 * vy[w] - sum_vy / sum_w
         else:
             p[w] = 0.0
             p_rho2[w] = 0.0
             rho[w] = prm.rho0
+            mass[w] = prm.rho0 * volume[w]
             wvx[w] = vx[w]
             wvy[w] = vy[w]
 
@@ -625,6 +637,8 @@ def evaluate_rates(
             fields[rho_row],
             fields[F_P],
             fields[F_P_RHO2],
+            fields[F_MASS],
+            fields[F_VOLUME],
             fields[F_AX],
             fields[F_AY],
             fields[F_WVX],

@@ -21,7 +21,19 @@ from reference_solver import runner as runner_module
 from reference_solver.eos import TAIT, hydrostatic_density, sound_speed_squared
 from reference_solver.equations import hydrostatic_density_difference
 from reference_solver.initial_state import hydrostatic_depth
-from reference_solver.layout import F_AUX_RHO, F_AY, F_DRHO, F_MASS, F_RHO, F_X, F_Y, FLUID, T_KIND
+from reference_solver.layout import (
+    F_AUX_RHO,
+    F_AY,
+    F_DRHO,
+    F_MASS,
+    F_RHO,
+    F_VOLUME,
+    F_X,
+    F_Y,
+    FLUID,
+    T_KIND,
+    WALL,
+)
 from reference_solver.runner import _rates_at_start, _System
 from validation.references.hydrostatic import tait_hydrostatic_pressure
 
@@ -104,6 +116,31 @@ def test_the_hydrostatic_start_is_in_balance_at_every_depth():
     # the old start falls short of g by (rho - rho0) / rho and more, growing with depth
     assert np.ptp(ay_old) > 5e-3 * G
     assert np.max(np.abs(drho_old)) > 1e-3
+
+
+def bed_row_acceleration(wall_mass_rho0):
+    """Mean a_y of the fluid row on the bed at t = 0, with the walls' mass rho_w dx^2 (the solver's) or the
+    fixed rho0 dx^2 it had before (planted through the wall volume, since the wall state sets m_w = rho_w V_w)."""
+    cfg = config()
+    system = _System(still_tank_setup(), cfg)
+    _rates_at_start(system)
+    f, kind = system.fields, system.tags[T_KIND]
+    wall = kind == WALL
+    assert np.allclose(f[F_MASS][wall], f[F_RHO][wall] * DX**2)
+    if wall_mass_rho0:
+        f[F_VOLUME, wall] = DX**2 * cfg.rho0 / f[F_RHO, wall]
+        _rates_at_start(system)
+    bed_row = (kind == FLUID) & (np.abs(f[F_X] - 0.5 * WIDTH) < 0.15) & (f[F_Y] < DX)
+    return float(f[F_AY][bed_row].mean())
+
+
+def test_the_walls_mass_keeps_the_bed_row_in_balance():
+    ay, _ = rates_by_row(old_start=False)
+    # with m_w = rho_w V_w the bed row has the bulk's residual (the lattice moment) and nothing more
+    assert abs(bed_row_acceleration(wall_mass_rho0=False) - ay.mean()) < 5e-4 * G
+    # with m_w = rho0 V_w it is pulled into the bed by (p / rho) (rho_w - rho0) / (rho_w h), about 0.05 g
+    # under 0.3 m of water at dx = 0.02 m, and by twice as much at half the dx (docs/still_water.md)
+    assert bed_row_acceleration(wall_mass_rho0=True) < -0.03 * G
 
 
 def test_the_settled_pressure_is_the_tait_column_up_to_the_lattice_moment(monkeypatch):
