@@ -120,7 +120,7 @@ def test_the_hydrostatic_start_is_in_balance_at_every_depth():
 
 def bed_row_acceleration(wall_mass_rho0):
     """Mean a_y of the fluid row on the bed at t = 0, with the walls' mass rho_w dx^2 (the solver's) or the
-    fixed rho0 dx^2 it had before (planted through the wall volume, since the wall state sets m_w = rho_w V_w)."""
+    fixed rho0 dx^2 it had before (planted through the wall volume: the wall state sets m_w = rho_w V_w)."""
     cfg = config()
     system = _System(still_tank_setup(), cfg)
     _rates_at_start(system)
