@@ -100,7 +100,7 @@ def test_block_that_does_not_tile_is_rejected(case_text):
 
 
 def test_duplicate_key_and_malformed_yaml(case_text):
-    dup = case_text("hydrostatic_tank").replace("t_end: 2.0", "t_end: 2.0\nt_end: 3.0")
+    dup = case_text("hydrostatic_tank").replace("t_end: 0.6", "t_end: 0.6\nt_end: 3.0")
     assert any(m == "duplicate key" and p == "t_end" for p, m, _ in _issues(dup))
     broken = case_text("hydrostatic_tank").replace("gravity: 9.81", "gravity: [9.81")
     ((path, msg, line),) = _issues(broken)

@@ -272,7 +272,7 @@ def test_settling_time_and_rest_over_a_window():
         ),
         (
             "hydrostatic_tank",
-            "    time_window: [0.5, 2.0]\n  - name: flat",
+            "    time_window: [0.15, 0.6]\n  - name: flat",
             "    gauges: [x0.25]\n  - name: flat",
             "references[2].gauges",
         ),

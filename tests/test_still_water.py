@@ -169,3 +169,32 @@ def test_the_settled_pressure_is_the_tait_column_up_to_the_lattice_moment(monkey
     assert abs(new - 1.0) < 2e-3
     # the old start settles higher, by the volume mismatch (rho - rho0) / rho and the linearised diffusion
     assert old - 1.0 > 8e-3
+
+
+def case_rates_by_row(numerics_overrides, dx=0.05):
+    """t = 0 a_y / g per fluid row of the hydrostatic_tank case (middle metre), numerics overridden."""
+    from validation.adapters.reference_sph import apply_overrides, build_config, build_setup
+    from validation.case import load_case
+
+    case = load_case("cases/hydrostatic_tank.yaml")
+    numerics = apply_overrides(case.numerics, numerics_overrides)
+    system = _System(build_setup(case, dx), build_config(case, numerics, dx, case.t_end))
+    _rates_at_start(system)
+    f, kind = system.fields, system.tags[T_KIND]
+    inner = (kind == FLUID) & (np.abs(f[F_X] - 1.0) < 0.5)
+    rows = np.round(f[F_Y][inner] / dx - 0.5).astype(int)
+    return np.array([f[F_AY][inner][rows == r].mean() for r in np.unique(rows)]) / G
+
+
+def test_the_case_kernel_has_no_lattice_floor_at_any_depth():
+    # The shipped case (quintic spline, h/dx = 2, six wall layers) starts in balance: in the bulk to the
+    # lattice moment, 1 + 7e-6 (docs/still_water.md), and within 5e-4 g in the rows near the bed (Adami's
+    # extrapolation of the curved Tait profile, a residual that halves with dx); the top six rows, within a
+    # support of the free surface, are left out.
+    ay = case_rates_by_row({})[:-6]
+    assert np.max(np.abs(ay)) < 5e-4
+    assert np.max(np.abs(ay[4:])) < 2e-5
+    # the cubic spline at h/dx = 1.3 keeps its 1 % lattice moment at every depth: a floor no fixed-h/dx
+    # ladder removes
+    ay_cubic = case_rates_by_row({"kernel": "cubic_spline", "h_over_dx": 1.3})[:-6]
+    assert np.all(np.abs(ay_cubic - 0.0105) < 5e-4)

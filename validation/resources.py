@@ -39,7 +39,7 @@ more per particle, so for it the estimate is a lower bound).
 >>> case = load_case(CASES_DIR / "hydrostatic_tank.yaml")
 >>> est = estimate_run(case, 0.05)
 >>> est.n_fluid, est.n_wall, est.n_body
-(720, 282, 0)
+(720, 600, 0)
 >>> estimate_run(case, 1e-4).n_particles > 1.8e8
 True
 """
