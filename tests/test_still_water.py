@@ -198,3 +198,44 @@ def test_the_case_kernel_has_no_lattice_floor_at_any_depth():
     # ladder removes
     ay_cubic = case_rates_by_row({"kernel": "cubic_spline", "h_over_dx": 1.3})[:-6]
     assert np.all(np.abs(ay_cubic - 0.0105) < 5e-4)
+
+
+def case_pressure_errors(fault):
+    """(dx, profile error, bed error) of the hydrostatic_tank case over its default ladder, with a planted
+    fault: window means of its probes against the Tait column, as its two pressure checks measure them."""
+    from reference_solver.faults import plant_fault
+    from validation.adapters.reference_sph import build_config, build_probes, build_setup
+    from validation.case import load_case
+
+    case = load_case("cases/hydrostatic_tank.yaml")
+    profile, bed = (
+        next(c for c in case.references if c.name == n) for n in ("pressure_profile", "bottom_pressure")
+    )
+    probes = build_probes(case)
+    names = list(probes.point_names)
+    ys = np.array(probes.point_y)
+    exact = tait_hydrostatic_pressure(ys, 0.9, case.c0, case.fluid.eos.gamma)
+    rows = []
+    for dx in case.convergence.default:
+        cfg = plant_fault(build_config(case, case.numerics, dx, case.t_end), fault)
+        result = run(build_setup(case, dx), cfg, probes)
+        t0, t1 = profile.time_window
+        p = result.series["pressure"][(result.time >= t0) & (result.time <= t1)].mean(axis=0)
+        k = [names.index(n) for n in profile.probes]
+        l2 = math.sqrt(np.sum((p[k] - exact[k]) ** 2) / np.sum(exact[k] ** 2))
+        b = names.index(bed.bottom_probe)
+        rows.append((dx, l2, abs(p[b] / exact[b] - 1.0)))
+    return case, np.array(rows)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("fault", ["none", "wall_pressure_no_gravity"])
+def test_the_case_pressure_converges_at_its_order_and_a_wall_defect_does_not(fault):
+    from validation.convergence import observed_order_fit
+
+    case, rows = case_pressure_errors(fault)
+    for column, name in ((1, "pressure_profile"), (2, "bottom_pressure")):
+        band = next(c for c in case.references if c.name == name).convergence
+        order = observed_order_fit(rows[:, 0], rows[:, column])[0]
+        inside = abs(order - band.expected_order) <= band.tolerance
+        assert inside == (fault == "none"), (name, order)
