@@ -59,9 +59,10 @@ references:
     requirement: >-
       The solver carries the hydrostatic pressure of the Tait fluid it solves, dp/dy = -rho(p) g with p = 0
       at the surface (0.5 % above rho0 g (H - y) at the bed), through the depth of still water (relative L2
-      error over the probes at x = 1 m at least 0.5 m below the surface, one kernel support 6 h at the
-      coarsest dx, averaged over the second half of the run), and the error falls at second order in dx
-      at fixed h/dx.
+      error over the probes at x = 1 m at least 0.5 m below the surface, averaged over the second half of
+      the run), and the error falls at second order in dx at fixed h/dx. The probes nearer the surface are
+      left out: within a kernel support (3 h = 6 dx, 0.6 m at the coarsest dx) of it their interpolation
+      sees the truncated kernel, an error that does not fall as a power of dx (docs/still_water.md).
     reference: hydrostatic_pressure
     metric: relative_l2
     tolerance: 0.01

@@ -54,18 +54,18 @@ def _check(case, name):
 
 
 def test_pressure_profile_metric_equals_the_bias(tank):
-    ctx = CheckContext(tank, "reference_sph", 0.025, _hydrostatic(tank, bias=0.01))
+    ctx = CheckContext(tank, "reference_sph", 0.025, _hydrostatic(tank, bias=0.005))
     res = evaluate(ctx, _check(tank, "pressure_profile"))
-    assert res.verdict == PASS and res.value == pytest.approx(0.01, rel=1e-9)
+    assert res.verdict == PASS and res.value == pytest.approx(0.005, rel=1e-9)
     ctx = CheckContext(tank, "reference_sph", 0.025, _hydrostatic(tank, bias=0.05))
     res = evaluate(ctx, _check(tank, "pressure_profile"))
     assert res.verdict == FAIL and res.value == pytest.approx(0.05, rel=1e-9)
 
 
 def test_bottom_pressure_reads_its_named_probe(tank):
-    ctx = CheckContext(tank, "reference_sph", 0.025, _hydrostatic(tank, bias=0.03))
+    ctx = CheckContext(tank, "reference_sph", 0.025, _hydrostatic(tank, bias=0.005))
     res = evaluate(ctx, _check(tank, "bottom_pressure"))
-    assert res.value == pytest.approx(0.03, rel=1e-9) and res.verdict == PASS
+    assert res.value == pytest.approx(0.005, rel=1e-9) and res.verdict == PASS
 
 
 def test_missing_observable_and_snapshots_are_not_applicable(tank):

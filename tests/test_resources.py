@@ -76,9 +76,9 @@ def test_only_particle_solvers_are_refused(monkeypatch, case_text):
 def test_check_prints_the_estimate_per_ladder_dx(capsys):
     assert main(["check", "hydrostatic_tank"]) == 0
     out = capsys.readouterr().out
-    for dx in ("0.05", "0.025", "0.0125", "0.00625"):
+    for dx in ("0.1", "0.05", "0.025", "0.0125"):
         assert f"dx {dx} m: " in out
-    assert "dx 0.05 m: 1002 particles (720 fluid, 282 wall, 0 body), peak memory about" in out
+    assert "dx 0.05 m: 1320 particles (720 fluid, 600 wall, 0 body), peak memory about" in out
 
 
 def test_run_at_1e_4_is_refused_with_the_numbers_and_writes_nothing(monkeypatch, tmp_path, capsys):

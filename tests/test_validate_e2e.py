@@ -10,14 +10,9 @@ from validation.cli import main
 
 def test_validate_writes_the_report(tmp_path, case_text):
     text = case_text("hydrostatic_tank")
-    text = text.replace("t_end: 2.0", "t_end: 0.6").replace(
-        "time_window: [1.5, 2.0]", "time_window: [0.4, 0.6]"
-    )
-    text = text.replace("time_window: [0.5, 2.0]", "time_window: [0.3, 0.6]")
-    text = text.replace("window: [1.5, 2.0]", "window: [0.4, 0.6]")  # the functionals' time averages
-    text = text.replace("snapshot_times: [0.0, 1.0, 2.0]", "snapshot_times: [0.0, 0.6]")
-    text = text.replace("  dx: 0.025\n", "  dx: 0.05\n")
-    text = text.replace("default: [0.05, 0.025, 0.0125]", "default: [0.1, 0.05]")
+    # the case already runs 0.6 s at dx = 0.05 m; the two coarse rungs of its ladder keep this test short
+    assert "default: [0.1, 0.05, 0.025]" in text
+    text = text.replace("default: [0.1, 0.05, 0.025]", "default: [0.1, 0.05]")
     case_file = tmp_path / "hydrostatic_tank.yaml"
     case_file.write_text(text, encoding="utf-8")
     case = load_case(case_file)
