@@ -81,7 +81,7 @@ def _fake_pysph_arrays(case, dx):
 def test_sampler_reads_wall_pressure_near_walls_like_the_reference():
     """The adapter samples with the reference's ProbeSampler over fluid AND walls: the pressure of a probe
     on the bed moves with the wall pressure, and equals the reference sampler's on the same particles."""
-    from reference_solver.kernels import KERNEL_IDS
+    from reference_solver.kernels import KERNEL_IDS, KERNEL_RADIUS
     from reference_solver.probes import ProbeSampler, probe_arrays
     from validation.adapters.pysph_adapter import _Sampler
     from validation.adapters.reference_sph import build_probes
@@ -103,7 +103,15 @@ def test_sampler_reads_wall_pressure_near_walls_like_the_reference():
     fields, tags = probe_arrays(*stacked, kind)
     h = case.numerics.h_over_dx * dx
     ref = ProbeSampler(
-        build_probes(case), fields, tags, dx, h, 2.0 * h, KERNEL_IDS["cubic_spline"], 2, (0.0, -case.gravity)
+        build_probes(case),
+        fields,
+        tags,
+        dx,
+        h,
+        KERNEL_RADIUS[case.numerics.kernel] * h,
+        KERNEL_IDS[case.numerics.kernel],
+        2,
+        (0.0, -case.gravity),
     ).sample(fields, tags)
     np.testing.assert_array_equal(ref["pressure"], wet_walls["pressure"])
     np.testing.assert_array_equal(ref["probe_valid"], wet_walls["probe_valid"])

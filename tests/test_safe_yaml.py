@@ -124,7 +124,7 @@ def test_duplicate_keys_and_line_numbers_still_work(case_text):
 @pytest.mark.parametrize(
     ("old", "new", "path"),
     [
-        ("t_end: 2.0", "t_end: .inf", "t_end"),
+        ("t_end: 0.6", "t_end: .inf", "t_end"),
         ("gravity: 9.81", "gravity: .inf", "gravity"),
         ("rho0: 1000.0", "rho0: .nan", "fluid.rho0"),
     ],
