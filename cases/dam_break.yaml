@@ -119,6 +119,36 @@ references:
     gauges: [x1.5, x2.5, x3.5]
     time_window: [0.5, 1.6]
     solvers: [reference_sph, pysph]
+  - name: velocity_swe
+    requirement: >-
+      Downstream of the column, where the flow is shallow, the velocity near the bed agrees with the FiPy
+      shallow-water model's depth-averaged velocity until the bore reflected from the far wall returns
+      (relative L2 over the window where both are wet).
+    reference: swe_velocity
+    metric: relative_l2
+    tolerance: 0.15
+    tolerance_source: >-
+      Theory's accuracy: the shallow-water model is the leading order of the long-wave expansion, and the
+      vertical accelerations and shear it neglects change the velocity by the order of (h / L)^2 (Peregrine
+      1967); at the probes in this window h = 0.3 to 0.6 m over L = 1.5 to 2 m (the distance from the
+      column), (h / L)^2 = 0.02 to 0.16, so 15 %, half the 30 % levels_swe allows for the level, which
+      also carries the neglected vertical acceleration of the surface.
+    probes: [bed_x1.5, bed_x2.5]
+    time_window: [0.5, 1.6]
+    solvers: [reference_sph, pysph]
+  - name: energy_released
+    requirement: >-
+      At every instant the kinetic energy stays below the energy the collapse has released so far: the
+      potential energy released under the case's gravity (the fall of the centre of mass times the weight)
+      plus the elastic energy of the initial hydrostatic compression (max ratio <= 1).
+    reference: released_energy
+    metric: max_ratio
+    tolerance: 1.0
+    tolerance_source: >-
+      Theory: energy conservation; no work is done on the fluid (fixed walls) and every dissipation lowers
+      the kinetic energy, so the bound is exact. The elastic energy of the weakly compressible start,
+      rho g^2 a h0^3 / (6 c0^2) = 33 J/m at the case's c0, is in the released energy.
+    solvers: [reference_sph, swe_fipy, pysph]
   - name: volume_kept
     requirement: >-
       The fluid keeps its volume: sum m / rho over the fluid particles stays within 1 % of the initial

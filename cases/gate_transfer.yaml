@@ -174,6 +174,33 @@ references:
       Theory of weak compressibility: c0 = 10 v_max keeps |rho / rho0 - 1| near 1 % (Monaghan 1994), so
       the volume, sum m / rho, stays within about 1 %.
     solvers: [reference_sph]
+  - name: energy_released
+    requirement: >-
+      At every instant the kinetic energy stays below the energy the transfer has released so far: the
+      potential energy released under the case's gravity (the fall of the centre of mass times the weight)
+      plus the elastic energy of the initial hydrostatic compression (max ratio <= 1).
+    reference: released_energy
+    metric: max_ratio
+    tolerance: 1.0
+    tolerance_source: >-
+      Theory: energy conservation; the walls are fixed and the gate rises away from the water, so the water
+      does work on the gate and not the reverse, and every dissipation lowers the kinetic energy: the bound
+      is exact. The elastic energy of the weakly compressible start, rho g^2 L_A h_A0^3 / (6 c0^2) = 8 J/m
+      at the case's c0, is in the released energy.
+    solvers: [reference_sph, swe_fipy]
+  - name: jet_velocity_swe
+    requirement: >-
+      The velocity near the bed just downstream of the gate, in tank B, agrees with the FiPy shallow-water
+      model's depth-averaged velocity while the jet runs (relative L2 over the window where both are wet).
+    reference: swe_velocity
+    metric: relative_l2
+    tolerance: 0.25
+    tolerance_source: >-
+      Theory's accuracy (a judgement, the one levels_lumped states): the model's jet is the quasi-steady
+      Swamee (1992) discharge law through the opening, fitted to steady sluice-gate experiments, not to a
+      gate lifted in 0.6 s, and the jet 0.17 m past the gate is not shallow.
+    probes: [under_gate]
+    time_window: [0.2, 1.5]
 # Solution functionals (validation/functionals.py), verified along the ladder (validation/solution_verification.py).
 functionals:
   - kind: peak_kinetic_energy

@@ -53,6 +53,14 @@ def fluid_area(case: Case) -> float:
     return float(sum(b.size[0] * b.size[1] for b in case.fluid_blocks))
 
 
+def fluid_centroid_height(case: Case) -> float:
+    """Height y [m] of the initial fluid's centre of area (of mass, for uniform density): the blocks'
+    area-weighted mid-heights."""
+    return float(sum(b.size[0] * b.size[1] * (b.origin[1] + 0.5 * b.size[1]) for b in case.fluid_blocks)) / (
+        fluid_area(case)
+    )
+
+
 def part(case: Case, name: str) -> Any:
     """The geometry part called ``name``; :class:`KeyError` naming it when there is none."""
     for p in case.geometry:

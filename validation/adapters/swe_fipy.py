@@ -2,9 +2,10 @@
 
 The shallow-water model sees the case in plan: a flat channel between the tanks' inner walls, the initial
 depth from the fluid blocks (cell averages), and the first moving body as a sluice gate whose opening is the
-height of its lower edge above the floor. It has no point probes or tracked particles; it records levels at
-the gauges, the front, the volumes in the regions, the energies, the mass and the gate discharge. Cells have
-the width of the run's dx, so a dx ladder is a mesh ladder.
+height of its lower edge above the floor. It has no tracked particles; it records levels at the gauges, the
+depth-averaged velocity at the point probes (the model has no vertical structure: a probe reads the
+column's u wherever it is under water), the front, the volumes in the regions, the energies, the mass and
+the gate discharge. Cells have the width of the run's dx, so a dx ladder is a mesh ladder.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ from validation.case import Case
 from validation.case_geometry import gate_opening
 from validation.results import build_results
 
-SOLVER_VERSION = "swe-muscl-hll-1"
+SOLVER_VERSION = "swe-muscl-hll-2"
 
 
 def initial_depth(case: Case, x_faces: np.ndarray) -> np.ndarray:
@@ -90,6 +91,7 @@ class SWEFiPyAdapter:
             gate=gate,
             gauges_x=[g.x for g in case.probes.gauges],
             regions=[(r.x_min, r.x_max) for r in case.probes.regions],
+            probes=[(p.x, p.y) for p in case.probes.points],
             front="front_position" in case.probes.global_quantities,
             rho0=case.fluid.rho0,
         )
@@ -101,6 +103,9 @@ class SWEFiPyAdapter:
         }
         if case.probes.gauges:
             series["water_level"] = res.water_level
+        if case.probes.points:
+            series["velocity_x"] = res.velocity_x
+            series["probe_valid"] = res.probe_valid
         if case.probes.regions:
             series["fluid_volume"] = res.fluid_volume
         if problem.front:
@@ -113,6 +118,7 @@ class SWEFiPyAdapter:
             time=res.time,
             series=series,
             gauges=[(g.name, g.x) for g in case.probes.gauges],
+            probes=[(p.name, p.x, p.y) for p in case.probes.points],
             regions=[(r.name, r.x_min, r.x_max) for r in case.probes.regions],
             attrs={
                 "case": case.name,

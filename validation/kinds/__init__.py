@@ -27,12 +27,14 @@ from validation.kinds.hydrostatic_pressure import HydrostaticPressure
 from validation.kinds.kinetic_energy_rest import KineticEnergyRest
 from validation.kinds.lumped_levels import LumpedLevels
 from validation.kinds.martin_moyce_front import MartinMoyceFront
+from validation.kinds.released_energy import ReleasedEnergy
 from validation.kinds.ritter_depth import RitterDepth
 from validation.kinds.ritter_front import RitterFront
 from validation.kinds.ritter_velocity import RitterVelocity
 from validation.kinds.settling_time import SettlingTime
 from validation.kinds.surface_flatness import SurfaceFlatness
 from validation.kinds.swe_levels import SWELevels
+from validation.kinds.swe_velocity import SWEVelocity
 from validation.kinds.wall_containment import WallContainment
 
 #: Every kind, in the order the README lists them.
@@ -48,10 +50,12 @@ KINDS: tuple[type[CheckSpec], ...] = (
     RitterDepth,
     RitterVelocity,
     SWELevels,
+    SWEVelocity,
     FinalLevel,
     FinalKineticEnergy,
     SettlingTime,
     EnergyBudget,
+    ReleasedEnergy,
     LumpedLevels,
     EqualisationTime,
 )

@@ -4,6 +4,9 @@ On a flat bed at y = 0 the free-surface elevation is the depth h. With cell widt
 
 * water level at a gauge: h interpolated linearly between cell centres (constant beyond the end
   centres); NaN where that depth is below the wet threshold;
+* velocity at a point probe: the depth-averaged u = hu / h, interpolated like the level, where the
+  probe lies under the water (its height below the local depth); shallow-water theory has no vertical
+  structure, so this is the velocity at every height of the column;
 * front position: the largest cell centre of the run of wet cells (h > threshold) connected to the
   deepest cell;
 * fluid volume in a region [x_a, x_b]: sum_j h_j |[x_a, x_b] n cell_j| [m^2];
@@ -18,6 +21,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
+
+from validation.swe.fluxes import velocity
 
 
 def water_levels(
@@ -48,6 +53,50 @@ def water_levels(
     """
     level = np.interp(np.asarray(gauges_x, dtype=float), x_cells, h)
     return np.where(level > wet_threshold, level, np.nan)
+
+
+def probe_velocities(
+    x_cells: np.ndarray,
+    h: np.ndarray,
+    hu: np.ndarray,
+    probes: Sequence[tuple[float, float]],
+    wet_threshold: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Depth-averaged velocity at point probes and whether each probe is under water.
+
+    u = hu / h is interpolated between cell centres (:func:`validation.swe.fluxes.velocity`, 0 in dry
+    cells); a probe at (x, y) above the floor y = 0 is valid where the interpolated depth exceeds both the
+    wet threshold and y.
+
+    Parameters
+    ----------
+    x_cells : numpy.ndarray
+        Cell centres [m], increasing.
+    h, hu : numpy.ndarray
+        Cell depths [m] and discharges [m^2/s].
+    probes : sequence of (float, float)
+        Probe positions (x, y) [m].
+    wet_threshold : float
+        Depth below which a cell is dry [m].
+
+    Returns
+    -------
+    u, valid : numpy.ndarray
+        Velocity [m/s] (NaN where the probe is not under water) and 1.0 / 0.0 validity, shape (n_probes,).
+
+    Examples
+    --------
+    >>> u, ok = probe_velocities(np.array([0.5, 1.5]), np.array([1.0, 0.5]), np.array([2.0, 0.5]),
+    ...                          [(1.0, 0.1), (1.5, 0.6)], 1e-3)
+    >>> u.tolist(), ok.tolist()
+    ([1.5, nan], [1.0, 0.0])
+    """
+    xs = np.array([p[0] for p in probes], dtype=float)
+    ys = np.array([p[1] for p in probes], dtype=float)
+    depth = np.interp(xs, x_cells, h)
+    u = np.interp(xs, x_cells, velocity(h, hu, wet_threshold))
+    valid = (depth > wet_threshold) & (depth > ys)
+    return np.where(valid, u, np.nan), valid.astype(float)
 
 
 def front_position(x_cells: np.ndarray, h: np.ndarray, wet_threshold: float) -> float:

@@ -46,6 +46,8 @@ class SWEProblem:
         Gauge positions for the water levels [m].
     regions : sequence of (float, float)
         (x_min, x_max) of the volume-accounting regions [m].
+    probes : sequence of (float, float)
+        (x, y) of the point probes for the depth-averaged velocity [m].
     front : bool
         Whether to track the front position.
     wet_threshold : float or None
@@ -72,6 +74,7 @@ class SWEProblem:
     gate: GateSpec | None = None
     gauges_x: Sequence[float] = ()
     regions: Sequence[tuple[float, float]] = ()
+    probes: Sequence[tuple[float, float]] = ()
     front: bool = False
     wet_threshold: float | None = None
     rho0: float = 1000.0
@@ -122,6 +125,11 @@ class SWEResult:
         [J/m], shape (n_out,).
     mass : numpy.ndarray
         [kg/m], shape (n_out,).
+    velocity_x : numpy.ndarray
+        Depth-averaged velocity at the point probes [m/s], shape (n_out, n_probes); NaN where a probe is
+        not under water.
+    probe_valid : numpy.ndarray
+        1.0 where a probe is under water, else 0.0, shape (n_out, n_probes).
     gate_discharge : numpy.ndarray
         Discharge through the gate face [m^2/s], shape (n_out,); NaN without a gate.
     gate_regime : list of str
@@ -153,6 +161,8 @@ class SWEResult:
     kinetic_energy: np.ndarray
     potential_energy: np.ndarray
     mass: np.ndarray
+    velocity_x: np.ndarray
+    probe_valid: np.ndarray
     gate_discharge: np.ndarray
     gate_regime: list[str]
     h_out: np.ndarray

@@ -26,7 +26,13 @@ from validation.swe.fipy_solver import FiPyMode, FiPyUpdate
 from validation.swe.fluxes import hll_flux, muscl_face_states
 from validation.swe.gate import GateFlux, gate_face_flux
 from validation.swe.numpy_solver import NumpyUpdate
-from validation.swe.observables import energies, front_position, region_volumes, water_levels
+from validation.swe.observables import (
+    energies,
+    front_position,
+    probe_velocities,
+    region_volumes,
+    water_levels,
+)
 from validation.swe.problem import Profile, SWEProblem, SWEResult
 
 Backend = Literal["numpy", "fipy"]
@@ -179,7 +185,9 @@ def run_swe(problem: SWEProblem, backend: Backend = "numpy", fipy_mode: FiPyMode
     out_times = list(np.arange(n_out) * problem.output_dt)
     if problem.t_end - out_times[-1] > 1e-9 * problem.output_dt:
         out_times.append(problem.t_end)
-    rec: dict[str, list] = {k: [] for k in ("t", "lvl", "front", "vol", "ke", "pe", "m", "q", "reg")}
+    rec: dict[str, list] = {
+        k: [] for k in ("t", "lvl", "front", "vol", "ke", "pe", "m", "u", "ok", "q", "reg")
+    }
     h_out: list[np.ndarray] = []
     hu_out: list[np.ndarray] = []
 
@@ -192,6 +200,9 @@ def run_swe(problem: SWEProblem, backend: Backend = "numpy", fipy_mode: FiPyMode
         rec["ke"].append(ke)
         rec["pe"].append(pe)
         rec["m"].append(mass)
+        u, ok = probe_velocities(x, h, hu, problem.probes, wet)
+        rec["u"].append(u)
+        rec["ok"].append(ok)
         gate = step_fluxes(problem, h, hu, t_now)[4] if problem.gate is not None else None
         rec["q"].append(gate.mass if gate is not None else math.nan)
         rec["reg"].append(gate.regime if gate is not None else "")
@@ -223,6 +234,7 @@ def run_swe(problem: SWEProblem, backend: Backend = "numpy", fipy_mode: FiPyMode
     wall = time.perf_counter() - start
 
     n_rec, n_gauges, n_regions = len(rec["t"]), len(problem.gauges_x), len(problem.regions)
+    n_probes = len(problem.probes)
     return SWEResult(
         time=np.array(rec["t"]),
         water_level=np.array(rec["lvl"]).reshape(n_rec, n_gauges),
@@ -231,6 +243,8 @@ def run_swe(problem: SWEProblem, backend: Backend = "numpy", fipy_mode: FiPyMode
         kinetic_energy=np.array(rec["ke"]),
         potential_energy=np.array(rec["pe"]),
         mass=np.array(rec["m"]),
+        velocity_x=np.array(rec["u"]).reshape(n_rec, n_probes),
+        probe_valid=np.array(rec["ok"]).reshape(n_rec, n_probes),
         gate_discharge=np.array(rec["q"]),
         gate_regime=rec["reg"],
         h_out=np.array(h_out),
