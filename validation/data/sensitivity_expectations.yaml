@@ -23,5 +23,88 @@ hydrostatic_tank:
     Marrone 2012), and the Fourtakas et al. (2019) form vanishes on the hydrostatic state; water that
     starts at rest in hydrostatic equilibrium has little noise to remove within 2 s.
   gate_lag: The tank has no moving body, so a lag of the bodies' motion changes nothing.
+  wall_pressure_no_gravity: >-
+    The missing term of the Adami wall pressure is rho (g - a_w) . r_wf over the distance from a wall
+    particle to the fluid, at most the three wall layers, so the wall pressure falls short by at most
+    rho g 3 dx (740 Pa at dx = 0.025 m) in a layer one kernel support thick: the bed pressure moves by
+    O(dx / H) (measured 1.7 % against the control's 0.5 %, bottom_pressure's 5 %), an error of the size
+    and order in dx of the wall layer's own discretisation error, which vanishes with dx. Only an asserted
+    convergence order could see it, and the matrix runs one dx.
+  dt_x1.5: >-
+    Still water and a stable step: the symplectic scheme's time error is second order in dt
+    (reference_solver/integrators.py), and with nothing moving there is no motion for it to be an error
+    of; 1.5 x the step (Courant number 0.375 in h on the case's 0.25) is still a stable step here: the
+    run neither blows up nor stops (measured: every metric within 0.08 of its tolerance of the control's).
 dam_break:
   gate_lag: The dam break has no moving body, so a lag of the bodies' motion changes nothing.
+  gravity_minus5: >-
+    Gravity x 0.95 slows the collapse by sqrt(0.95): velocities -2.5 % and times +2.6 % (measured: the
+    front passes x = 5 m at 0.865 s against 0.843 s; the bed velocity against the shallow-water model
+    0.075 against 0.076), less than every reference's uncertainty here: Martin & Moyce's +-6 % in Z and
+    +-0.05 in T, the shallow-water model's 15 % (velocity) and 30 % (levels), Ritter's 15 % and 35 %. The one
+    exact reference, energy conservation, is one-sided: a defect that takes energy away looks like
+    dissipation (measured: KE / released energy 0.920 against 0.969, below the bound of 1). The hydrostatic
+    tank catches it (pressure_profile).
+  kernel_gradient_x1.05: >-
+    dW/dr x 1.05 enters both the continuity and the momentum equation. In nearly incompressible flow the
+    pressure is whatever keeps div v near zero, so the pressure settles 1 / 1.05 lower and the motion is
+    the same (measured: the front at x = 5 m 0.841 against 0.843 s, every metric within 0.06 of its
+    tolerance of the control's). The dam break's references are kinematic; the hydrostatic tank's
+    pressure_profile catches it.
+  pressure_one_side: >-
+    The one-sided term (p_i + p_j) / rho_i^2 differs from the symmetric one by 2 p grad(rho) / rho^2, a
+    relative error of the pressure force of 2 p / (rho c0^2) <= 2 g H / c0^2 = 1.0 % for H = 2 m and
+    c0 = 62.6 m/s, below every reference's uncertainty (measured: every metric within 0.04 of its
+    tolerance of the control's). The momentum it fails to conserve is not a conserved total here: the walls
+    exchange momentum with the water.
+  wall_pressure_no_gravity: >-
+    The missing term is rho (g - a_w) . r_wf over at most the three wall layers: the wall pressure falls
+    short by at most rho g 3 dx (740 Pa at dx = 0.025 m) in a layer one kernel support thick, so the water
+    sinks into the wall by a fraction of a spacing, an error of O(dx / H) that vanishes with dx (measured:
+    every metric within 0.01 of its tolerance of the control's). Only an asserted convergence order could
+    see it, and the matrix runs one dx.
+  dt_x1.5: >-
+    1.5 x the step (Courant number 0.375 in h on the case's 0.25) is still a stable step here: the run
+    neither blows up nor stops (measured), and the symplectic scheme's second-order time error (reference_solver/
+    integrators.py) grows by 2.25 from a level far below the checks' resolution (measured: every metric
+    within 0.02 of its tolerance of the control's; KE / released energy 0.9687 in both). A step past the
+    limit shows as a health stop, which fails every check.
+gate_transfer:
+  viscosity_1e-3: >-
+    nu = 1e-3 m^2/s adds a third to the viscosity the run already has: the artificial viscosity's effective
+    nu = alpha h c0 / 8 = 0.02 x 0.026 m x 44.3 m/s / 8 = 2.9e-3 m^2/s (Monaghan 1992, in 2D). It lowers the
+    peak kinetic energy by 10 % and moves tank A's level by up to 5.5 cm (measured), less than the
+    references' accuracy here: the quasi-steady Swamee (1992) discharge law of the lumped and shallow-water
+    models (25 to 30 %), the settling time's resolution of one sloshing period, and the final level's
+    1.5 spacings. A sharper reference (a converged solution or an experiment of the transfer) would see it.
+  kernel_gradient_x1.05: >-
+    dW/dr x 1.05 enters both the continuity and the momentum equation; in nearly incompressible flow the
+    pressure settles 1 / 1.05 lower and the motion is the same (measured: tank A's level within 2 cm of the
+    control's, the noise floor that dt x 1.5 also shows; peak KE -0.8 %). The case's references are
+    kinematic and integral; the hydrostatic tank's pressure_profile catches it.
+  pressure_one_side: >-
+    A relative error of the pressure force of 2 p / (rho c0^2) <= 2 g H / c0^2 = 1.0 % for H = 1 m and
+    c0 = 44.3 m/s, below every reference's uncertainty (measured: peak KE -0.3 %, every metric within 0.14
+    of its tolerance of the control's). The walls and the gate exchange momentum with the water, so there
+    is no conserved total for the lost symmetry to show in.
+  delta_sph_off: >-
+    Density diffusion removes the high-frequency pressure noise of violent flows (Antuono, Colagrossi &
+    Marrone 2012), not the motion: the case's references are kinematic and integral (levels, velocities,
+    energies) and it has no pressure check (measured: peak KE -1.2 %, jet velocity against the shallow-water
+    model 0.113 against 0.095 of 0.25, final levels 0.039 against 0.035 of 0.05).
+  wall_pressure_no_gravity: >-
+    The missing term is rho (g - a_w) . r_wf over at most the three wall layers: the wall pressure falls
+    short by at most rho g 3 dx (590 Pa at dx = 0.02 m) in a layer one kernel support thick, an error of
+    O(dx / H) that vanishes with dx (measured: peak KE -0.8 %, every metric within 0.26 of its tolerance of
+    the control's, the settling time's one-period resolution being the largest). Only an asserted
+    convergence order could see it, and the matrix runs one dx.
+  dt_x1.5: >-
+    1.5 x the step (Courant number 0.375 in h on the case's 0.25) is still a stable step here: the run
+    neither blows up nor stops (measured), and the symplectic scheme's second-order time error grows by 2.25 from a level far
+    below the checks' resolution (measured: peak KE -0.2 %, KE / released energy 0.870 in both; the
+    settling time moves by 0.22 of its tolerance, its one-period resolution).
+  gate_lag: >-
+    The lag is one output interval, 0.02 s, of a lift that takes 0.6 s and a transfer of about 3 s: the
+    levels move by their rate times 0.02 s, under a centimetre, below a particle spacing (2 cm) and the
+    run-to-run spread of 2 cm that dt x 1.5 also shows (measured: tank A's level within 1.8 cm of the
+    control's, peak KE +0.2 %, the jet velocity against the shallow-water model 0.091 against 0.095).
