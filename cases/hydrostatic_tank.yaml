@@ -62,8 +62,12 @@ references:
     metric: relative_l2
     tolerance: 0.02
     tolerance_source: >-
-      Literature: the lattice error of the SPH pressure gradient for the cubic spline at h/dx = 1.3, about
-      2 % (Quinlan, Basa & Lastiwka 2006), which does not vanish as dx falls at fixed h/dx.
+      The two errors docs/still_water.md measures, neither of which vanishes as dx falls at fixed h/dx: the
+      cubic spline's lattice gradient moment at h/dx = 1.3, M - 1 = 1.05 % (measurement 1: the settled
+      pressure is the Tait column divided by M), plus the consistency error of the lattice once it has
+      rearranged over the run, up to 1 % of either sign (measurement 2; Quinlan, Basa & Lastiwka 2006 for
+      disordered particles): 1.05 % + 1 %, about 2 %. The control's smaller error (0.4 % at dx = 0.025 m) is
+      the two partly cancelling, which no study bounds.
     probes: [y0.10, y0.20, y0.30, y0.40, y0.50, y0.60, y0.70, y0.80]
     time_window: [1.5, 2.0]
   - name: bottom_pressure
