@@ -39,6 +39,7 @@ def _store_url(store: str | None) -> str | None:
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     """Register ``nightly`` on the ``sphval`` sub-parsers (``parser.add_subparsers()``) and return it."""
     from validation.nightly import DEFAULT_HISTORY, DEFAULT_OUT, DEFAULT_TIMEOUT_S, DEFAULT_VARIANTS_FILE
+    from validation.nightly.sensitivity import DEFAULT_MATRIX
 
     p = subparsers.add_parser(
         "nightly",
@@ -46,7 +47,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         description=(
             "Run each case over its nightly ladder with every numerics variant of the reference solver "
             "(and the FiPy model), one Dask task per run; reuse finished runs; append to the history; "
-            "flag regressions against the previous nightly; write the report."
+            "flag regressions against the previous nightly, and the defects the planted-defect matrix no "
+            "longer catches; write the report."
         ),
     )
     p.add_argument("--cases", nargs="+", metavar="CASE", help="cases (default: every file in cases/)")
@@ -82,6 +84,12 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument("--out", default=str(DEFAULT_OUT), help=f"report folder (default {DEFAULT_OUT})")
     p.add_argument(
         "--history", default=str(DEFAULT_HISTORY), help=f"history folder (default {DEFAULT_HISTORY})"
+    )
+    p.add_argument(
+        "--sensitivity",
+        default=str(DEFAULT_MATRIX),
+        metavar="MATRIX",
+        help=f"planted-defect matrix whose lost catches are flagged (default {DEFAULT_MATRIX}; 'none': skip)",
     )
     p.add_argument("--dry-run", action="store_true", help="print the task graph and run nothing")
     p.set_defaults(func=cmd_nightly)
@@ -120,6 +128,7 @@ def cmd_nightly(args: argparse.Namespace) -> int:
         timeout_s=args.timeout,
         store=_store_url(args.store),
         baseline=args.baseline,
+        sensitivity=None if args.sensitivity == "none" else Path(args.sensitivity),
         dry_run=args.dry_run,
     )
     return EXIT_OK if result.exit_code == 0 else EXIT_FAIL

@@ -1,4 +1,8 @@
-"""``run_nightly``: plan, run on Dask, evaluate, append to the history, compare, report."""
+"""``run_nightly``: plan, run on Dask, evaluate, append to the history, compare, report.
+
+The comparison includes the planted-defect matrix (:mod:`.sensitivity`): a defect the matrix no longer
+catches is flagged like any other regression.
+"""
 
 from __future__ import annotations
 
@@ -19,6 +23,7 @@ from validation.nightly.history import append_history, history_rows, latest_nigh
 from validation.nightly.plan import NightlyTask, describe_plan, plan_nightly, solver_label
 from validation.nightly.regressions import RegressionFlag, Thresholds, detect_regressions
 from validation.nightly.report import write_nightly_report
+from validation.nightly.sensitivity import DEFAULT_MATRIX, check_sensitivity
 from validation.nightly.study import build_study
 from validation.nightly.variants import VariantTable
 from validation.runs import RunRecord
@@ -64,6 +69,7 @@ def run_nightly(
     store: str | None = None,
     baseline: str | Path | None = None,
     thresholds: Thresholds | None = None,
+    sensitivity: str | Path | None = DEFAULT_MATRIX,
     dry_run: bool = False,
     write_report: bool = True,
     echo: Echo = _stderr,
@@ -115,6 +121,9 @@ def run_nightly(
     if not previous.empty:
         compared_with += f" ({previous['nightly_id'].iloc[0]}, commit {previous['git_commit'].iloc[0]})"
     flags = detect_regressions(rows, previous, thresholds)
+    matrix_check = check_sensitivity(sensitivity, history)
+    echo(matrix_check.note)
+    flags += matrix_check.flags
     history_path = append_history(rows, history)
     failed = failing_runs(records)
     if write_report:
