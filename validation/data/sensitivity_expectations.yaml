@@ -65,10 +65,10 @@ dam_break:
     see it, and the matrix runs one dx.
   dt_x1.5: >-
     1.5 x the step (Courant number 0.375 in h on the case's 0.25) is still a stable step here: the run
-    neither blows up nor stops (measured), and the symplectic scheme's second-order time error (reference_solver/
-    integrators.py) grows by 2.25 from a level far below the checks' resolution (measured: every metric
-    within 0.02 of its tolerance of the control's; KE / released energy 0.9687 in both). A step past the
-    limit shows as a health stop, which fails every check.
+    neither blows up nor stops (measured), and the symplectic scheme's second-order time error
+    (reference_solver/integrators.py) grows by 2.25 from a level far below the checks' resolution
+    (measured: every metric within 0.02 of its tolerance of the control's; KE / released energy 0.9687 in
+    both). A step past the limit shows as a health stop, which fails every check.
 gate_transfer:
   viscosity_1e-3: >-
     nu = 1e-3 m^2/s adds a third to the viscosity the run already has: the artificial viscosity's effective
