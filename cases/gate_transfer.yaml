@@ -77,7 +77,7 @@ references:
       level; the band allows a spacing and a half either side plus the sloshing left at the stop.
     upstream: tank_a
     downstream: tank_b
-    solvers: [reference_sph]
+    solvers: [reference_sph, pysph]
   - name: comes_to_rest
     requirement: >-
       The flow comes back to rest: over the last second of the run the kinetic energy stays below 2 % of
@@ -91,7 +91,7 @@ references:
     upstream: tank_a
     downstream: tank_b
     window: 1.0
-    solvers: [reference_sph, swe_fipy]
+    solvers: [reference_sph, swe_fipy, pysph]
   - name: settles_like_swe
     requirement: >-
       The flow comes to rest at the time the shallow-water model of the same case does: the time from
@@ -109,6 +109,7 @@ references:
     fraction: 0.01
     window: 0.5
     peer: swe_fipy
+    solvers: [reference_sph, pysph]
   - name: energy_bound
     requirement: >-
       The kinetic energy never exceeds the potential energy released by the transfer (peak ratio <= 1).
@@ -120,7 +121,7 @@ references:
       energy released (the gate's work on the water is small), so the bound is exact.
     upstream: tank_a
     downstream: tank_b
-    solvers: [reference_sph, swe_fipy]
+    solvers: [reference_sph, swe_fipy, pysph]
   - name: levels_lumped
     requirement: >-
       The mean levels in both tanks follow the lumped sluice-gate model (Swamee 1992) during the transfer
@@ -135,7 +136,7 @@ references:
     downstream: tank_b
     gate: gate
     time_window: [0.0, 4.0]
-    solvers: [reference_sph, swe_fipy]
+    solvers: [reference_sph, swe_fipy, pysph]
   - name: equalisation_time
     requirement: >-
       The levels equalise (difference below 1 % of the initial one, first reached) at the time the lumped
@@ -149,7 +150,7 @@ references:
     upstream: tank_a
     downstream: tank_b
     gate: gate
-    solvers: [reference_sph, swe_fipy]
+    solvers: [reference_sph, swe_fipy, pysph]
   - name: levels_swe
     requirement: >-
       The water levels in both tanks agree with the FiPy shallow-water model with its sluice gate
@@ -162,6 +163,7 @@ references:
       discharge law, and the jet under the gate is not shallow.
     gauges: [tank_a, tank_b_mid]
     time_window: [0.0, 4.0]
+    solvers: [reference_sph, pysph]
   - name: volume_kept
     requirement: >-
       The fluid keeps its volume: sum m / rho over the fluid particles stays within 1 % of the initial
@@ -173,7 +175,7 @@ references:
     tolerance_source: >-
       Theory of weak compressibility: c0 = 10 v_max keeps |rho / rho0 - 1| near 1 % (Monaghan 1994), so
       the volume, sum m / rho, stays within about 1 %.
-    solvers: [reference_sph]
+    solvers: [reference_sph, pysph]
 # Solution functionals (validation/functionals.py), verified along the ladder (validation/solution_verification.py).
 functionals:
   - kind: peak_kinetic_energy
@@ -193,7 +195,7 @@ functionals:
     name: level_tank_a
     description: Water level in tank A while it drains.
     gauge: tank_a
-    times: [1.0, 2.0, 3.0]
+    times: [0.5, 1.0, 2.0, 3.0]
   - kind: gauge_level
     name: level_tank_b_mid
     description: Water level in the middle of tank B while it fills.
@@ -211,3 +213,16 @@ functionals:
 convergence:
   default: [0.02]
   nightly: [0.02, 0.01]
+  # PySPH (the adapter's configuration, validation/adapters/pysph_adapter.py) is the gate case's peer SPH
+  # solver, in the nightly only. Measured at dx = 0.02 m to t = 3 s on one core (docs/solver_comparison.md):
+  # PySPH 23,913 steps in 345 s on a loaded machine (201 s of CPU), where the reference solver steps at about
+  # 1.9 ms per step (132 s for the case's 69,268 steps): about 5 times the cost, so the case's 10 s take
+  # PySPH about 700 s alone and two to three times that under load, beyond the nightly's 1,800 s default
+  # limit; at 0.01 m it would be 8 times that again. Every check above names it.
+  nightly_solvers:
+    pysph:
+      dx: [0.02]
+      timeout_s: 7200
+      reason: >-
+        PySPH costs about 5 times the reference solver here (201 s of CPU for the first 3 s at dx = 0.02 m,
+        where the reference solver needs about 45 s), so it runs at the source's 2 cm only, with a 2 h limit

@@ -30,8 +30,9 @@ def test_bench_runs_reference_alone_and_reports_pysph_unavailable(tmp_path, monk
     monkeypatch.setattr(bench, "solver_available", no_pysph)
     lines = []
     options = BenchOptions(
-        sizes=(200,), repeats=1, threads=(1,), t_end=0.002, gate_cells=20, gate_t_end=0.05, out_dir=tmp_path
-    )
+        sizes=(200,), repeats=1, threads=(1,), t_end=0.002, gate_cells=20, gate_t_end=0.05, out_dir=tmp_path,
+        gate_dx=0.1, gate_sph_t_end=0.002,
+    )  # fmt: skip
     doc = run_bench(options, log=lines.append)
     assert "pysph: unavailable (PySPH is not installed: pip install -e .[peers])" in lines
     assert any(n.startswith("pysph: unavailable (") for n in doc["notes"])
@@ -39,14 +40,24 @@ def test_bench_runs_reference_alone_and_reports_pysph_unavailable(tmp_path, monk
     assert set(on_disk) >= {"created", "machine", "tables", "figures", "notes", "raw"}
     assert (tmp_path / "bench.png").stat().st_size > 0
     runs = on_disk["raw"]["runs"]
-    assert [r["solver"] for r in runs] == ["reference_sph"]
-    assert runs[0]["stop_reason"] == "t_end" and runs[0]["n_steps"] > 0
-    assert runs[0]["rss_peak_kb"] >= runs[0]["rss_base_kb"] > 0
+    assert [(r["case"], r["solver"]) for r in runs] == [
+        ("dam_break", "reference_sph"),
+        ("gate_transfer", "reference_sph"),
+    ]
+    assert all(r["stop_reason"] == "t_end" and r["n_steps"] > 0 for r in runs)
+    assert all(r["rss_peak_kb"] >= r["rss_base_kb"] > 0 for r in runs)
+    assert runs[1]["n_particles"] > runs[1]["n_fluid"] + 800  # the gate's 800 particles are in the run
     ratios = on_disk["ratios"]
-    assert [r["peer_config"] for r in ratios] == ["adapter", "stock"]
+    assert [(r["case"], r["peer_config"]) for r in ratios] == [
+        ("dam_break", "adapter"),
+        ("dam_break", "stock"),
+        ("gate_transfer", "adapter"),
+        ("gate_transfer", "stock"),
+    ]
     assert all(r["peer_status"].startswith("unavailable: PySPH is not installed") for r in ratios)
     assert all(r["ratio"] is None and r["reference_s"] > 0 for r in ratios)
     assert set(ratios[0]) == {
+        "case",
         "particles",
         "threads",
         "peer_config",
@@ -66,13 +77,68 @@ def test_a_failing_worker_is_recorded_not_raised():
 
 
 def test_plan_alternates_solvers_and_limits_pysph_sizes():
-    options = BenchOptions(sizes=(5_000, 300_000), repeats=2, threads=(1,), pysph_max=80_000)
+    options = BenchOptions(sizes=(5_000, 300_000), repeats=2, threads=(1,), pysph_max=80_000, gate_dx=None)
     specs = bench.plan(options, {s: (True, "") for s in bench.SOLVERS})
     small = [s["solver"] for s in specs if s["dx"] == dx_for_particles(5_000)]
     assert small == ["reference_sph", "pysph", "pysph_stock"] * 2
     large = [s for s in specs if s["dx"] == dx_for_particles(300_000)]
     assert {s["solver"] for s in large} == {"reference_sph"}
     assert large[0]["t_end"] < options.t_end
+
+
+def test_plan_adds_the_gate_case_with_both_solvers_and_not_the_stock_peer():
+    options = BenchOptions(sizes=(5_000,), repeats=1, threads=(1, 2), gate_repeats=2)
+    specs = bench.plan(options, {s: (True, "") for s in bench.SOLVERS})
+    gate = [s for s in specs if s.get("case") == "gate_transfer"]
+    assert [(s["solver"], s["threads"]) for s in gate] == [
+        (solver, threads) for threads in (1, 2) for _ in range(2) for solver in ("reference_sph", "pysph")
+    ]
+    assert all(s["dx"] == 0.02 and s["t_end"] == 3.0 for s in gate)
+    no_gate = bench.plan(BenchOptions(sizes=(5_000,), gate_dx=None), {s: (True, "") for s in bench.SOLVERS})
+    assert {s["case"] for s in no_gate} == {"dam_break"}
+
+
+def _fake_measure(spec, timeout_s):
+    """A measurement without running anything: PySPH 6x (adapter) and 2.5x (stock) the reference's time; on
+    the gate the adapter's PySPH crashes at t = 1.2 s with 2 threads."""
+    gate = spec.get("case") == "gate_transfer"
+    if gate and spec["solver"] == "pysph" and spec["threads"] == 2:
+        return {**spec, "error": "exit -11: Segmentation fault", "t_reached": 1.2}
+    step = {"reference_sph": 1.0, "pysph": 6.0, "pysph_stock": 2.5}[spec["solver"]] * (10.0 if gate else 1.0)
+    n = 4371 if gate else 1200
+    return {**spec, "compile_s": 0.5, "compile_cached_s": 0.01, "step_s": step / spec["threads"],
+            "n_steps": 100, "dt_median": 1e-4, "dt_min": 1e-4, "n_particles": n, "n_fluid": n // 2,
+            "evaluations_per_step": 1 if spec["solver"] == "reference_sph" else 2, "stop_reason": "t_end",
+            "t_reached": spec["t_end"], "rss_base_kb": 1000, "rss_peak_kb": 1500}  # fmt: skip
+
+
+def test_the_ratios_table_with_a_mocked_peer(tmp_path, monkeypatch):
+    monkeypatch.setattr(bench, "measure", _fake_measure)
+    monkeypatch.setattr(bench, "solver_available", lambda name: (True, ""))
+    options = BenchOptions(sizes=(200,), repeats=2, threads=(1, 2), gate_cells=0, out_dir=tmp_path)
+    doc = run_bench(options, log=lambda msg: None)
+    rows = json.loads((tmp_path / "bench.json").read_text())["ratios"]
+    assert rows == doc["ratios"]
+    table = [
+        (r["case"], r["threads"], r["peer_config"], r["ratio"], r["peer_status"].split(":")[0]) for r in rows
+    ]
+    assert table == [
+        ("dam_break", 1, "adapter", 6.0, "ok"),
+        ("dam_break", 1, "stock", 2.5, "ok"),
+        ("dam_break", 2, "adapter", 6.0, "ok"),
+        ("dam_break", 2, "stock", 2.5, "ok"),
+        ("gate_transfer", 1, "adapter", 6.0, "ok"),
+        ("gate_transfer", 1, "stock", None, "not run on the gate case"),
+        ("gate_transfer", 2, "adapter", None, "crashed at t=1.2 s of 3 s"),
+        ("gate_transfer", 2, "stock", None, "not run on the gate case"),
+    ]
+    assert rows[6]["peer_status"].endswith("exit -11: Segmentation fault") and rows[6]["peer_s"] is None
+    assert [r["particles"] for r in rows] == [1200] * 4 + [4371] * 4
+    assert rows[4]["reference_s"] == 10.0 and rows[4]["peer_s"] == 60.0
+    first = doc["tables"][0]
+    assert first["columns"][:3] == ["case", "particles", "dx [m]"] and len(first["rows"]) == len(rows)
+    assert any("gate case (gate_transfer)" in n for n in doc["notes"])
+    assert any(n.startswith("failed: gate_transfer pysph dx=0.02 threads=2") for n in doc["notes"])
 
 
 def _summary(solver, step_s, stop="t_end", t_reached=0.5):

@@ -55,8 +55,8 @@ def _gate_case(case_text, old: str, new: str) -> str:
         ("eos: {kind: tait, gamma: 7.0}", "eos: {kind: stiffened}", "fluid.eos", "does not match"),
         ("reference: final_level", "reference: oracle", "references[0]", "does not match any"),
         (
-            "downstream: tank_b\n    solvers: [reference_sph]",
-            "downstream: tank_c\n    solvers: [reference_sph]",
+            "downstream: tank_b\n    solvers: [reference_sph, pysph]",
+            "downstream: tank_c\n    solvers: [reference_sph, pysph]",
             "references[0].downstream",
             "not a region",
         ),
@@ -67,8 +67,8 @@ def _gate_case(case_text, old: str, new: str) -> str:
             "not a moving_body",
         ),
         (
-            "upstream: tank_a\n    downstream: tank_b\n    solvers: [reference_sph]",
-            "downstream: tank_b\n    solvers: [reference_sph]",
+            "upstream: tank_a\n    downstream: tank_b\n    solvers: [reference_sph, pysph]",
+            "downstream: tank_b\n    solvers: [reference_sph, pysph]",
             "references[0].upstream",
             "Field required",
         ),

@@ -43,7 +43,12 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("validation.kinds",),
     ("validation.case",),
     ("validation.adapters", "validation.runs", "validation.export"),
-    ("validation.study", "validation.solution_verification", "validation.vv20"),
+    (
+        "validation.study",
+        "validation.solution_verification",
+        "validation.vv20",
+        "validation.solver_differences",
+    ),
     ("validation.evaluate",),
     ("validation.report",),
     (

@@ -26,8 +26,13 @@ per second = n_pairs n_evaluations / stepping time, with n_pairs the ordered flu
 j any particle, |r_ij| < kernel support) of the initial lattice and n_evaluations the rate evaluations (1 per
 step for the reference's symplectic scheme, 2 for PySPH's EPEC and PEC); cost per particle-step = its
 inverse. The medians of the repeats are reported. ``bench.json`` keeps the flat table ``ratios`` (one row
-per size, thread count and peer configuration; ``docs/bench.md``) for scripts. The FiPy shallow-water
-solver's time for the gate case (400 cells to t = 10 s, backends "fipy" and "numpy") completes the picture.
+per case, size, thread count and peer configuration; ``docs/bench.md``) for scripts.
+
+The gate case (``gate_transfer``, the suite's own case) is timed too: time to solution to t = 3 s at the
+case's dx = 0.02 m (``gate_dx``, ``gate_sph_t_end``), the reference solver against PySPH as the adapter
+configures it, on the same particles (fluid, walls and the moving gate), ``gate_repeats`` times per thread
+count; PySPH's stock configuration has no moving body, so its row says so. The FiPy shallow-water solver's
+time for the gate case (400 cells to t = 10 s, backends "fipy" and "numpy") completes the picture.
 
 >>> dx_for_particles(20_000)
 0.01
@@ -60,9 +65,13 @@ DEFAULT_SIZES = (5_000, 20_000, 80_000, 300_000)
 
 BENCH_DIR = Path("reports") / "bench"
 CASE = "dam_break"
+GATE_CASE = "gate_transfer"
 SOLVERS = ("reference_sph", "pysph", "pysph_stock")
 PEER_CONFIGS = {"pysph": "adapter", "pysph_stock": "stock"}
 """Peer solver -> the ``peer_config`` name of its rows in the ``ratios`` table."""
+GATE_SOLVERS = ("reference_sph", "pysph")
+"""Solvers timed on the gate case (the stock PySPH configuration has no moving body: :data:`NO_GATE`)."""
+NO_GATE = "not run on the gate case: the stock WCSPHScheme configuration (pysph_stock) has no moving body"
 
 
 def dx_for_particles(n_target: int) -> float:
@@ -92,6 +101,10 @@ class BenchOptions:
     pysph_max: int = 300_000
     gate_cells: int = 400
     gate_t_end: float = 10.0
+    gate_dx: float | None = 0.02
+    """Spacing [m] of the SPH gate-case timing (None: no SPH gate timing)."""
+    gate_sph_t_end: float = 3.0
+    gate_repeats: int = 1
     out_dir: Path = BENCH_DIR
     timeout_s: float = 1800.0
 
@@ -177,10 +190,13 @@ RUNNERS = {"reference_sph": _run_reference, "pysph": _run_pysph, "pysph_stock": 
 
 
 def worker(spec: dict[str, Any]) -> dict[str, Any]:
-    """One measurement, in this process: ``spec`` = {solver, dx, t_end, threads}; returns the raw numbers."""
+    """One measurement, in this process: ``spec`` = {case, solver, dx, t_end, threads}; the raw numbers.
+
+    ``case`` defaults to the dam break.
+    """
     from validation.case import CASES_DIR, load_case
 
-    case = load_case(CASES_DIR / f"{CASE}.yaml")
+    case = load_case(CASES_DIR / f"{spec.get('case', CASE)}.yaml")
     run = RUNNERS[spec["solver"]]
     return {**spec, **run(case, float(spec["dx"]), float(spec["t_end"]), int(spec["threads"]))}
 
@@ -214,20 +230,24 @@ def measure(spec: dict[str, Any], timeout_s: float) -> dict[str, Any]:
 # ------------------------------------------------------------------------------------------- analysis
 
 
-def count_pairs(dx: float) -> tuple[int, int]:
-    """(ordered fluid-neighbour pairs within the kernel support, fluid count) of the dam break at ``dx``."""
+def count_pairs(dx: float, case_name: str = CASE) -> tuple[int, int]:
+    """(ordered fluid-neighbour pairs within the kernel support, fluid count) of a case at ``dx``.
+
+    The neighbours are every particle at t = 0: fluid, walls and moving bodies.
+    """
     from scipy.spatial import cKDTree
 
     from reference_solver.kernels import KERNEL_RADIUS
     from validation.adapters.reference_sph import build_setup
     from validation.case import CASES_DIR, load_case
 
-    case = load_case(CASES_DIR / f"{CASE}.yaml")
+    case = load_case(CASES_DIR / f"{case_name}.yaml")
     setup = build_setup(case, dx)
     radius = KERNEL_RADIUS[case.numerics.kernel] * case.numerics.h_over_dx * dx
     fluid = np.column_stack([setup.fluid.x, setup.fluid.y])
-    walls = np.column_stack([setup.walls.x, setup.walls.y])
-    every = cKDTree(np.vstack([fluid, walls]))
+    solids = [np.column_stack([setup.walls.x, setup.walls.y])] if setup.walls is not None else []
+    solids += [np.column_stack([b.x, b.y]) for b in setup.bodies]
+    every = cKDTree(np.vstack([fluid, *solids]))
     counts = every.query_ball_point(fluid, radius * (1.0 - 1e-9), return_length=True)
     return int(np.sum(counts) - fluid.shape[0]), fluid.shape[0]
 
@@ -245,21 +265,27 @@ def _median(values: Sequence[float]) -> float:
     return float(statistics.median(values)) if values else math.nan
 
 
-def summarise(raw: list[dict[str, Any]], pairs: dict[float, int]) -> list[dict[str, Any]]:
-    """Medians per (size, solver, threads) with the derived rates."""
-    groups: dict[tuple[float, str, int], list[dict[str, Any]]] = {}
+def _case(r: dict[str, Any]) -> str:
+    return str(r.get("case", CASE))
+
+
+def summarise(raw: list[dict[str, Any]], pairs: dict[tuple[str, float], int]) -> list[dict[str, Any]]:
+    """Medians per (case, size, solver, threads) with the derived rates; ``pairs`` by (case, dx)."""
+    groups: dict[tuple[str, float, str, int], list[dict[str, Any]]] = {}
     for r in raw:
         if "error" in r:
             continue
-        groups.setdefault((r["dx"], r["solver"], r["threads"]), []).append(r)
+        groups.setdefault((_case(r), r["dx"], r["solver"], r["threads"]), []).append(r)
     out = []
-    for (dx, solver, threads), rs in sorted(groups.items(), key=lambda kv: (-kv[0][0], kv[0][1], kv[0][2])):
+    order = sorted(groups.items(), key=lambda kv: (kv[0][0] != CASE, kv[0][0], -kv[0][1], kv[0][2], kv[0][3]))
+    for (case, dx, solver, threads), rs in order:
         step_s = _median([r["step_s"] for r in rs])
         n, steps = rs[0]["n_particles"], rs[0]["n_steps"]
         evals = rs[0]["evaluations_per_step"]
         mem = _median([(r["rss_peak_kb"] - r["rss_base_kb"]) * 1024.0 / r["n_particles"] for r in rs])
         out.append(
             {
+                "case": case,
                 "dx": dx,
                 "solver": solver,
                 "threads": threads,
@@ -272,7 +298,7 @@ def summarise(raw: list[dict[str, Any]], pairs: dict[float, int]) -> list[dict[s
                 "step_s": step_s,
                 "time_to_solution_s": step_s + _median([r["compile_cached_s"] for r in rs]),
                 "particle_steps_per_s": n * steps / step_s,
-                "pair_interactions_per_s": pairs.get(dx, 0) * evals * steps / step_s,
+                "pair_interactions_per_s": pairs.get((case, dx), 0) * evals * steps / step_s,
                 "ns_per_particle_step": 1e9 * step_s / (n * steps),
                 "bytes_per_particle": mem,
                 "stop_reason": rs[0]["stop_reason"],
@@ -344,21 +370,24 @@ def ratio_rows(
     specs: list[dict[str, Any]],
     available: dict[str, tuple[bool, str]],
 ) -> list[dict[str, Any]]:
-    """The flat ``ratios`` table: one row per (size, threads, peer configuration), see ``docs/bench.md``.
+    """The flat ``ratios`` table: a row per (case, size, threads, peer configuration); ``docs/bench.md``.
 
     ``reference_s`` and ``peer_s`` are the median stepping times [s] (compilation apart) to the same physical
     time; ``ratio`` = peer_s / reference_s, only when both reached it (``peer_status`` "ok"); otherwise
-    ``peer_status`` says why not: unavailable, not run at this size, stopped early or crashed, with the
-    time the peer reached.
+    ``peer_status`` says why not: unavailable, not run at this size, not run on this case, stopped early or
+    crashed, with the time the peer reached.
     """
-    by = {(s["dx"], s["solver"], s["threads"]): s for s in summary}
-    planned = {(s["dx"], s["solver"], s["threads"]) for s in specs}
+    by = {(_case(s), s["dx"], s["solver"], s["threads"]): s for s in summary}
+    planned = {(_case(s), s["dx"], s["solver"], s["threads"]) for s in specs}
     rows = []
-    for (dx, solver, threads), ref in sorted(by.items(), key=lambda kv: (-kv[0][0], kv[0][2])):
+    order = sorted(by.items(), key=lambda kv: (kv[0][0] != CASE, kv[0][0], -kv[0][1], kv[0][3]))
+    for (case, dx, solver, threads), ref in order:
         if solver != "reference_sph":
             continue
         for peer, config in PEER_CONFIGS.items():
+            key = (case, dx, peer, threads)
             row = {
+                "case": case,
                 "particles": ref["n_particles"],
                 "threads": threads,
                 "peer_config": config,
@@ -367,13 +396,15 @@ def ratio_rows(
                 "ratio": None,
                 "peer_status": "ok",
             }
-            got = by.get((dx, peer, threads))
+            got = by.get(key)
             errors = [
-                r for r in raw if (r["dx"], r["solver"], r["threads"]) == (dx, peer, threads) and "error" in r
+                r for r in raw if (_case(r), r["dx"], r["solver"], r["threads"]) == key and "error" in r
             ]
             if not available[peer][0]:
                 row["peer_status"] = f"unavailable: {available[peer][1]}"
-            elif (dx, peer, threads) not in planned:
+            elif case == GATE_CASE and peer not in GATE_SOLVERS:
+                row["peer_status"] = NO_GATE
+            elif key not in planned:
                 row["peer_status"] = "not run at this size (above pysph_max)"
             elif got is None:
                 err = errors[0] if errors else {"error": "no result", "t_reached": math.nan}
@@ -399,18 +430,15 @@ def build_tables(
     summary: list[dict[str, Any]], gate: list[dict[str, Any]], ratios: list[dict[str, Any]]
 ) -> list[dict[str, Any]]:
     """The tables of ``bench.json`` for the report: time to solution and ratios, throughput, gate case."""
-    by = {(s["n_particles"], s["solver"], s["threads"]): s for s in summary}
+    by = {(_case(s), s["n_particles"], s["solver"], s["threads"]): s for s in summary}
     solver_of = {config: peer for peer, config in PEER_CONFIGS.items()}
     ratio_table = []
     for r in ratios:
-        ref = by[(r["particles"], "reference_sph", r["threads"])]
-        peer = next(
-            (s for s in summary if s["solver"] == solver_of[r["peer_config"]] and s["threads"] == r["threads"]
-             and s["dx"] == ref["dx"]),
-            None,
-        )  # fmt: skip
+        ref = by[(r["case"], r["particles"], "reference_sph", r["threads"])]
+        peer = by.get((r["case"], r["particles"], solver_of[r["peer_config"]], r["threads"]))
         ratio_table.append(
             [
+                r["case"],
                 r["particles"],
                 ref["dx"],
                 r["threads"],
@@ -426,8 +454,9 @@ def build_tables(
         )
     tables = [
         {
-            "title": "Time to solution, dam break: stepping to the same physical time (compilation apart)",
+            "title": "Time to solution: stepping to the same physical time (compilation apart)",
             "columns": [
+                "case",
                 "particles",
                 "dx [m]",
                 "threads",
@@ -445,6 +474,7 @@ def build_tables(
         {
             "title": "Throughput (medians of the repeats)",
             "columns": [
+                "case",
                 "solver",
                 "particles",
                 "threads",
@@ -456,6 +486,7 @@ def build_tables(
             ],
             "rows": [
                 [
+                    _case(s),
                     s["solver"],
                     s["n_particles"],
                     s["threads"],
@@ -491,7 +522,7 @@ def build_tables(
 
 
 def plot(summary: list[dict[str, Any]], path: Path) -> None:
-    """Cost per particle-step against N, and time to solution against N, for both solvers."""
+    """Cost per particle-step against N, and time to solution against N, for the solvers (dam break)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -501,7 +532,11 @@ def plot(summary: list[dict[str, Any]], path: Path) -> None:
     for solver in SOLVERS:
         for threads in sorted({s["threads"] for s in summary}):
             rows = sorted(
-                (s for s in summary if s["solver"] == solver and s["threads"] == threads),
+                (
+                    s
+                    for s in summary
+                    if s["solver"] == solver and s["threads"] == threads and _case(s) == CASE
+                ),
                 key=lambda s: s["n_particles"],
             )
             if not rows:
@@ -532,7 +567,11 @@ def plot(summary: list[dict[str, Any]], path: Path) -> None:
 
 
 def plan(options: BenchOptions, available: dict[str, tuple[bool, str]]) -> list[dict[str, Any]]:
-    """The measurements, in order: per size and thread count, the solvers alternating A B A B."""
+    """The measurements, in order: per size and thread count, the solvers alternating A B A B; then the gate.
+
+    The gate case runs once per repeat and thread count at ``gate_dx`` to ``gate_sph_t_end``, the
+    reference solver and the adapter's PySPH alternating (``GATE_SOLVERS``).
+    """
     from validation.case import CASES_DIR, load_case
 
     case = load_case(CASES_DIR / f"{CASE}.yaml")
@@ -553,8 +592,18 @@ def plan(options: BenchOptions, available: dict[str, tuple[bool, str]]) -> list[
             for repeat in range(options.repeats):
                 for solver in solvers:
                     specs.append(
-                        {"solver": solver, "dx": dx, "t_end": t_end, "threads": threads, "repeat": repeat}
-                    )
+                        {"case": CASE, "solver": solver, "dx": dx, "t_end": t_end, "threads": threads,
+                         "repeat": repeat}
+                    )  # fmt: skip
+    if options.gate_dx is not None:
+        gate = [s for s in GATE_SOLVERS if available[s][0]]
+        for threads in options.threads:
+            for repeat in range(options.gate_repeats):
+                for solver in gate:
+                    specs.append(
+                        {"case": GATE_CASE, "solver": solver, "dx": float(options.gate_dx),
+                         "t_end": float(options.gate_sph_t_end), "threads": threads, "repeat": repeat}
+                    )  # fmt: skip
     return specs
 
 
@@ -568,8 +617,8 @@ def run_bench(options: BenchOptions, log: Any = print) -> dict[str, Any]:
     raw = []
     for k, spec in enumerate(specs, 1):
         log(
-            f"[{k}/{len(specs)}] {spec['solver']} dx={spec['dx']:g} threads={spec['threads']} "
-            f"t_end={spec['t_end']:.4g}"
+            f"[{k}/{len(specs)}] {spec.get('case', CASE)} {spec['solver']} dx={spec['dx']:g} "
+            f"threads={spec['threads']} t_end={spec['t_end']:.4g}"
         )
         result = measure(spec, options.timeout_s)
         if "error" in result:
@@ -580,7 +629,7 @@ def run_bench(options: BenchOptions, log: Any = print) -> dict[str, Any]:
                 f"JIT {result['compile_s']:.2f} s"
             )
         raw.append(result)
-    pairs = {dx: count_pairs(dx)[0] for dx in sorted({s["dx"] for s in specs})}
+    pairs = {key: count_pairs(key[1], key[0])[0] for key in sorted({(_case(s), s["dx"]) for s in specs})}
     summary = summarise(raw, pairs)
     ratios = ratio_rows(summary, raw, specs, available)
     gate = gate_timing(options.gate_cells, options.gate_t_end) if options.gate_cells > 0 else []
@@ -598,13 +647,16 @@ def run_bench(options: BenchOptions, log: Any = print) -> dict[str, Any]:
         f"sizes up to {options.full_time_max} fluid particles run to t = {options.t_end:g} s; larger ones "
         f"the physical time of a fixed {options.steps} acoustic steps (t = steps cfl h / c0); PySPH up to "
         f"{options.pysph_max} fluid particles",
+        f"gate case ({GATE_CASE}): both solvers on the same particles (fluid, walls, the moving gate) at "
+        f"dx = {options.gate_dx} m to t = {options.gate_sph_t_end:g} s, {options.gate_repeats} run(s) per "
+        "thread count; PySPH in the adapter's configuration only (the stock one has no moving body)",
         "PySPH configurations: 'adapter' (validation.adapters.pysph_adapter: Adami walls, EPEC, the case's "
         "kernel and alpha) and 'stock' (validation.adapters.pysph_stock: PySPH's dam_break_2d example, "
         "WCSPHScheme with dynamic walls, WendlandQuintic, PEC, alpha = 0.1) on the same particles; the ratio "
         "is PySPH's stepping time over the reference's, given only when both reached the end time",
     ]
     notes += [
-        f"failed: {r['solver']} dx={r['dx']:g} threads={r['threads']}: {r['error']}"
+        f"failed: {_case(r)} {r['solver']} dx={r['dx']:g} threads={r['threads']}: {r['error']}"
         for r in raw
         if "error" in r
     ]
@@ -627,7 +679,7 @@ def run_bench(options: BenchOptions, log: Any = print) -> dict[str, Any]:
             "runs": raw,
             "summary": summary,
             "gate": gate,
-            "pairs": {str(k): v for k, v in pairs.items()},
+            "pairs": {f"{case} dx={dx:g}": v for (case, dx), v in pairs.items()},
             "options": {k: str(v) for k, v in asdict(options).items()},
         },
     }

@@ -1,4 +1,5 @@
-"""``sphval bench``: the reference solver against PySPH on the dam break (see :mod:`validation.bench`)."""
+"""``sphval bench``: the reference solver against PySPH on the dam break and the gate case (see
+:mod:`validation.bench`)."""
 
 from __future__ import annotations
 
@@ -21,6 +22,8 @@ def cmd_bench(args: argparse.Namespace) -> int:
         steps=args.steps,
         pysph_max=args.pysph_max,
         gate_cells=0 if args.no_gate else args.gate_cells,
+        gate_dx=None if args.no_gate or args.quick else args.gate_dx,
+        gate_sph_t_end=args.gate_sph_t_end,
         out_dir=Path(args.out),
     )
     if args.threads:
@@ -46,12 +49,18 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     p.add_argument("--sizes", type=_ints, default=DEFAULT_SIZES, help="fluid particle counts, e.g. 5e3,2e4")
     p.add_argument("--repeats", type=int, default=2, help="repeats per solver and size (median reported)")
     p.add_argument("--threads", type=_ints, help="thread counts (default: 1 and all cores)")
-    p.add_argument("--quick", action="store_true", help="the smallest size only")
+    p.add_argument("--quick", action="store_true", help="the smallest size only, no SPH gate timing")
     p.add_argument("--t-end", type=float, default=0.5, dest="t_end", help="physical time [s] (small sizes)")
     p.add_argument("--steps", type=int, default=2_000, help="fixed acoustic steps for sizes above 2e4")
     p.add_argument("--pysph-max", type=int, default=300_000, help="largest size PySPH runs (fluid particles)")
     p.add_argument("--gate-cells", type=int, default=400, help="cells of the FiPy gate-case timing")
-    p.add_argument("--no-gate", action="store_true", help="skip the FiPy gate-case timing")
+    p.add_argument(
+        "--gate-dx", type=float, default=0.02, help="dx [m] of the SPH gate-case timing (default 0.02)"
+    )
+    p.add_argument(
+        "--gate-sph-t-end", type=float, default=3.0, help="physical time [s] of the SPH gate-case timing"
+    )
+    p.add_argument("--no-gate", action="store_true", help="skip the gate-case timings (SPH and FiPy)")
     p.add_argument("--out", default=str(BENCH_DIR), help="output folder (default reports/bench)")
     p.set_defaults(func=cmd_bench)
     return p

@@ -313,9 +313,30 @@ class Numerics(StrictModel):
     health: Health = Field(default_factory=Health, description="Run health thresholds.")
 
 
+class NightlySolver(StrictModel):
+    """A solver that runs a case in the nightly only, for its cost (``convergence.nightly_solvers``)."""
+
+    dx: list[float] = Field(
+        min_length=1, description="Spacings [m] it runs at: a subset of the nightly ladder `nightly`."
+    )
+    timeout_s: float | None = Field(
+        None, gt=0.0, description="Wall-clock limit of one of its runs [s] (default: the nightly's own)."
+    )
+    reason: str = Field(
+        min_length=10, description="Why it is kept out of `make validate` (its cost); printed in the report."
+    )
+
+
 class Convergence(StrictModel):
     default: list[float] = Field(description="dx ladder [m] of `make validate` (ratio 2).")
     nightly: list[float] = Field(default_factory=list, description="dx ladder [m] of the nightly.")
+    nightly_solvers: dict[str, NightlySolver] = Field(
+        default_factory=dict,
+        description=(
+            "Solvers that run this case only in the nightly (`sphval nightly`), each at its own spacings "
+            "of the nightly ladder; `make validate` leaves them out and the report says so."
+        ),
+    )
 
     @field_validator("default", "nightly")
     @classmethod
@@ -327,3 +348,15 @@ class Convergence(StrictModel):
             if abs(a / b - 2.0) > 0.02:
                 raise ValueError(f"refinement ratio must be 2 (found {a} -> {b})")
         return s
+
+    @model_validator(mode="after")
+    def _nightly_solvers_on_the_ladder(self) -> Convergence:
+        ladder = self.nightly or self.default
+        for solver, entry in self.nightly_solvers.items():
+            off = [d for d in entry.dx if not any(math.isclose(d, x, rel_tol=1e-9) for x in ladder)]
+            if off:
+                raise ValueError(
+                    f"nightly_solvers.{solver}.dx: {', '.join(f'{d:g}' for d in off)} not on the nightly "
+                    f"ladder {', '.join(f'{x:g}' for x in ladder)}"
+                )
+        return self

@@ -27,7 +27,8 @@ def _err(msg: str) -> None:
 
 
 def solver_problems(case: Case) -> list[CaseIssue]:
-    """Issues for the solvers a check names that the suite does not know or that cannot run this case.
+    """Issues for the solvers a check or ``convergence.nightly_solvers`` names that the suite does not know
+    or that cannot run this case.
 
     A solver that is merely not installed here (PySPH without the ``peers`` extra) is no problem of the
     case file: its checks are n/a at run time, with the reason.
@@ -44,6 +45,12 @@ def solver_problems(case: Case) -> list[CaseIssue]:
             ok, why = ADAPTERS[solver].applies_to(case)
             if not ok:
                 issues.append(CaseIssue(loc, f"{solver} cannot run this case: {why}"))
+    for solver in case.convergence.nightly_solvers:
+        loc = f"convergence.nightly_solvers.{solver}"
+        if solver not in ADAPTERS:
+            issues.append(CaseIssue(loc, f"unknown solver {solver!r}; known: {', '.join(ADAPTERS)}"))
+        elif not (ok_why := ADAPTERS[solver].applies_to(case))[0]:
+            issues.append(CaseIssue(loc, f"{solver} cannot run this case: {ok_why[1]}"))
     return issues
 
 

@@ -36,14 +36,19 @@ PRIMARY_SOLVER = "reference_sph"
 EvaluationProgress = Callable[[str], None]
 
 
-def case_solvers(case: Case) -> list[str]:
-    """Solvers a case is run with: the reference solver and every solver its checks name."""
+def case_solvers(case: Case, ladder: str = "default") -> list[str]:
+    """Solvers a case is run with on ``ladder``: the reference solver and every solver its checks name.
+
+    A solver of the case's ``convergence.nightly_solvers`` is one of them on the ``nightly`` ladder only
+    (:func:`solver_ladder`).
+    """
     names = [PRIMARY_SOLVER]
     for check in case.references:
         for s in check.solvers:
             if s not in names:
                 names.append(s)
-    return names
+    names += [s for s in case.convergence.nightly_solvers if s not in names]
+    return [s for s in names if solver_ladder(case, s, ladder)]
 
 
 def dx_ladder(case: Case, which: str) -> list[float]:
@@ -52,6 +57,43 @@ def dx_ladder(case: Case, which: str) -> list[float]:
         return [case.numerics.dx]
     values = case.convergence.nightly if which == "nightly" else case.convergence.default
     return sorted(values or case.convergence.default, reverse=True)
+
+
+def solver_ladder(case: Case, solver: str, which: str) -> list[float]:
+    """The dx values ``solver`` runs ``case`` at on ladder ``which``, coarse to fine.
+
+    The case's ladder (:func:`dx_ladder`), except for a solver of ``convergence.nightly_solvers``: its own
+    spacings on the ``nightly`` ladder, none on the others (its cost keeps it out of ``make validate``).
+
+    >>> from validation.case import CASES_DIR, load_case
+    >>> case = load_case(CASES_DIR / "gate_transfer.yaml")
+    >>> solver_ladder(case, "reference_sph", "nightly"), solver_ladder(case, "pysph", "nightly")
+    ([0.02, 0.01], [0.02])
+    >>> solver_ladder(case, "pysph", "default"), "pysph" in case_solvers(case)
+    ([], False)
+    """
+    entry = case.convergence.nightly_solvers.get(solver)
+    if entry is None:
+        return dx_ladder(case, which)
+    return sorted(entry.dx, reverse=True) if which == "nightly" else []
+
+
+def nightly_only(case: Case) -> list[str]:
+    """Sentences naming the solvers that run ``case`` in the nightly only, where and why (for the report).
+
+    >>> from validation.case import CASES_DIR, load_case
+    >>> nightly_only(load_case(CASES_DIR / "gate_transfer.yaml"))[0].startswith("`pysph` runs this case")
+    True
+    """
+    out = []
+    for solver, entry in case.convergence.nightly_solvers.items():
+        where = ", ".join(f"{d:g}" for d in sorted(entry.dx, reverse=True))
+        reason = " ".join(entry.reason.split()).rstrip(".")
+        out.append(
+            f"`{solver}` runs this case in the nightly only (`sphval nightly`, dx = {where} m), not in "
+            f"`make validate`: {reason}."
+        )
+    return out
 
 
 def evaluate_case(

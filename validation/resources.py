@@ -219,7 +219,7 @@ def validate_refusal(
     reasons = []
     for path in paths:
         case = load_case(path)
-        names = [s for s in case_solvers(case) if wanted is None or s in wanted]
+        names = [s for s in case_solvers(case, ladder) if wanted is None or s in wanted]
         reason = memory_refusal(case, ladder_of(case, ladder), names)
         if reason:
             reasons.append(reason)

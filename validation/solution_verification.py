@@ -174,6 +174,28 @@ class Verification:
             return math.nan
         return self.gci.gci_fine_abs / self.gci.safety_factor
 
+    def band_at(self, dx: float) -> float:
+        """The GCI band [functional units] of the value at ``dx``; NaN off the ladder or without a GCI.
+
+        At the finest grid it is GCI_fine (``gci_fine_abs`` = Fs |phi1 - phi2| / (r21^p - 1), which is
+        Fs |phi_ext - phi1|); at a coarser grid k it is the same Richardson estimate of that grid's error
+        times the same Fs, Fs |phi_ext - phi_k| (Roache 1998; Celik et al. 2008), which for two grids is
+        r21^p GCI_fine: a value compared at a coarse grid carries that grid's uncertainty, not the fine one's.
+
+        >>> v = verify([0.02, 0.01], [2.0, 1.9], formal_order=1.0)
+        >>> round(v.band_at(0.01), 10), round(v.band_at(0.02), 10), v.band_at(0.04)
+        (0.3, 0.6, nan)
+        """
+        gci = self.gci
+        if gci is None or not math.isfinite(gci.gci_fine_abs):
+            return math.nan
+        k = next((i for i, d in enumerate(self.dx) if math.isclose(d, dx, rel_tol=1e-9)), None)
+        if k is None:
+            return math.nan
+        if k == 0:
+            return gci.gci_fine_abs
+        return gci.safety_factor * abs(gci.phi_ext - self.values[k])
+
 
 def verify(
     dx: Iterable[float], values: Iterable[float], formal_order: float, units: str = ""

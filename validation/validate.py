@@ -25,6 +25,7 @@ from validation.evaluate import (  # noqa: F401 - re-exported for callers of the
     convergence_rows,
     dx_ladder,
     evaluate_case,
+    solver_ladder,
     verify_kernels,
 )
 from validation.runs import RunRecord, read_record, run_case, run_dir
@@ -64,10 +65,10 @@ def validate(
         paths[case.name] = Path(p)
     plan: list[tuple[str, str, float]] = []
     for name, case in cases.items():
-        for solver in case_solvers(case):
+        for solver in case_solvers(case, ladder):
             if solver not in ADAPTERS or (solvers and solver not in solvers):
                 continue
-            for dx in dx_ladder(case, ladder):
+            for dx in solver_ladder(case, solver, ladder):
                 plan.append((name, solver, dx))
     runs: list[RunRecord] = []
     for k, (name, solver, dx) in enumerate(plan, start=1):

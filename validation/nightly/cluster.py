@@ -135,7 +135,7 @@ def run_tasks(
         k: client.submit(
             execute_task,
             task.wire(),
-            timeout_s,
+            task.limit_s(timeout_s),
             retries,
             store,
             key=f"sphval-nightly-{task.case}-{task.solver}-{task.variant}-{task.dx:g}-{tag}",

@@ -31,6 +31,17 @@ class NightlyTask:
     overrides: dict[str, Any] = field(default_factory=dict, hash=False, compare=False)
     case_path: str = field(default="", compare=False)
     """The client's case file (reuse and evaluation only; never sent to a worker)."""
+    timeout_s: float | None = field(default=None, compare=False)
+    """This run's wall-clock limit [s] where the case sets one (``convergence.nightly_solvers``); the
+    nightly's own limit applies when it is longer or when there is none."""
+
+    def limit_s(self, default_s: float) -> float:
+        """The wall-clock limit of this run [s]: the longer of the case's (if any) and ``default_s``.
+
+        >>> NightlyTask("c", "", "pysph", "1", "default", 0.02, timeout_s=7200.0).limit_s(1800.0)
+        7200.0
+        """
+        return max(default_s, self.timeout_s or 0.0)
 
     @property
     def label(self) -> str:
@@ -129,15 +140,16 @@ def plan_nightly(
         The variants table (default: :func:`~validation.nightly.variants.load_variants`); its
         ``solvers`` run every variant, the others ``default`` only.
     ladder
-        ``nightly`` (the case's ``convergence.nightly``, falling back to ``default``) or ``default``.
+        ``nightly`` (the case's ``convergence.nightly``, falling back to ``default``; a solver of the
+        case's ``convergence.nightly_solvers`` runs at its own spacings, on this ladder only) or
+        ``default``.
     solvers
         Restrict to these solvers (default: the reference solver and every solver the case's checks name
         that has an adapter).
     """
     from validation.adapters import ADAPTERS, get_adapter
     from validation.case import load_case
-    from validation.evaluate import case_solvers
-    from validation.evaluate import dx_ladder as ladder_of
+    from validation.evaluate import case_solvers, solver_ladder
 
     table = variants if variants is not None else load_variants()
     tasks: list[NightlyTask] = []
@@ -146,7 +158,7 @@ def plan_nightly(
         path = Path(p).resolve()
         case = load_case(path)
         text = read_case_text(path)
-        for solver in case_solvers(case):
+        for solver in case_solvers(case, ladder):
             if solver not in ADAPTERS:
                 notes.append(f"{case.name}: {solver} has no adapter here; not run")
                 continue
@@ -159,9 +171,13 @@ def plan_nightly(
                 if name != "default" and _same_as_default(case.numerics, overrides):
                     notes.append(f"{case.name}: {solver} variant {name} is the case's own numerics (default)")
                     continue
-                for dx in ladder_of(case, ladder):
+                entry = case.convergence.nightly_solvers.get(solver)
+                timeout = entry.timeout_s if entry is not None else None
+                for dx in solver_ladder(case, solver, ladder):
                     tasks.append(
-                        NightlyTask(case.name, text, solver, version, name, float(dx), overrides, str(path))
+                        NightlyTask(
+                            case.name, text, solver, version, name, float(dx), overrides, str(path), timeout
+                        )
                     )
     return tasks, notes
 

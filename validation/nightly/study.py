@@ -23,10 +23,13 @@ def build_study(
     Each variant is evaluated in a study of its own (its runs plus the default runs of the other solvers,
     which checks such as ``swe_levels`` read as peers) with :func:`validation.validate.evaluate_case` and
     :func:`validation.validate.convergence_rows`; the results are then relabelled and merged, so the
-    report machinery of ``make validate`` shows each variant as a solver of its own.
+    report machinery of ``make validate`` shows each variant as a solver of its own. The functionals'
+    solution verification (:func:`validation.solution_verification.functional_rows`) is that of the
+    default runs.
     """
     from validation.case import load_case
     from validation.evaluate import convergence_rows, evaluate_case
+    from validation.solution_verification import functional_rows
     from validation.study import Study
 
     cases = {}
@@ -57,7 +60,7 @@ def build_study(
             merged_checks += [replace(c, solver=solver_label(c.solver, variant)) for c in checks]
             merged_rows += [replace(r, solver=solver_label(r.solver, variant)) for r in rows]
         merged_runs += [replace(r, solver=solver_label(r.solver, variant)) for r in mine]
-    return Study(
+    merged = Study(
         cases=cases,
         case_paths=paths,
         runs=merged_runs,
@@ -66,3 +69,7 @@ def build_study(
         provenance=prov,
         ladder=ladder,
     )
+    # Solution verification of the default runs (the functionals of every solver along its nightly
+    # ladder): the report's comparison weighs the solvers' differences against these GCIs.
+    merged.functionals = functional_rows(merged)
+    return merged

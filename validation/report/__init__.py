@@ -29,9 +29,10 @@ from typing import Any
 import pandas as pd
 
 from validation.checks import ERROR, FAIL, NOT_APPLICABLE, PASS
+from validation.evaluate import nightly_only
 from validation.report import figures as fig
 from validation.report import html, markdown
-from validation.report.comparison import comparison_table
+from validation.report.comparison import comparison_table, difference_blocks
 from validation.report.document import (
     Block,
     Bullets,
@@ -410,6 +411,7 @@ def build_document(
         if t is not None:
             t.title = f"{name}: {t.title}"
             comparison.append(t)
+        comparison += difference_blocks(study, name)
     if not comparison:
         comparison.append(Paragraph("No case has results from a solver to compare."))
     sections.append(Section("Solver comparison", "solver-comparison", 2, comparison))
@@ -419,6 +421,7 @@ def build_document(
         path = study.case_paths.get(name)
         if path is not None:
             blocks.append(Paragraph(f"Case file: `{Path(path).name}`. {LADDER_NOTE}"))
+        blocks += [Paragraph(line, "note") for line in nightly_only(case)]
         blocks.append(Bullets(tuple(requirement_bullets(case))))
         blocks.append(parameter_table(study, case))
         blocks += case_figures.get(name, [])

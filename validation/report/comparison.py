@@ -4,6 +4,10 @@ The observables (peak and final kinetic energy, the front at three times, final 
 the regions) come from the results files; their reference columns come from the case's checks, each kind
 giving its values through :meth:`~validation.checks.CheckSpec.report_cells` (Martin & Moyce and Ritter for
 the front, the communicating-vessels level, the released potential energy, the still-water level).
+
+:func:`difference_blocks` weighs the reference solver against each peer on the case's functionals, against
+the numerical uncertainty of the solution verification (:mod:`validation.solver_differences`), and says in
+plain sentences where they differ by more than it.
 """
 
 from __future__ import annotations
@@ -17,8 +21,9 @@ import numpy as np
 from validation import case_geometry as geo
 from validation.case import Case
 from validation.checks import ReportKey
-from validation.report.document import Table, fmt
+from validation.report.document import Block, Bullets, Paragraph, Table, fmt
 from validation.report.tables import load
+from validation.solver_differences import BEYOND, COLUMNS, NOT_JUDGED, solver_differences, table_rows
 from validation.study import Study
 
 
@@ -175,3 +180,50 @@ def _gives(spec: Any, case: Case, columns: Sequence[str]) -> bool:
     keys += [("gauge_level", g.name) for g in case.probes.gauges]
     keys += [("region_level", r.name) for r in case.probes.regions]
     return any(name in columns for key in keys for name in spec.report_cells(case, key))
+
+
+def difference_blocks(study: Study, case: str) -> list[Block]:
+    """The functionals of ``case`` from the reference solver and each peer, weighed against their GCIs.
+
+    A table row per functional and peer at their finest common dx, then one plain sentence per
+    difference beyond the numerical uncertainty (the findings), or a sentence saying there is none.
+    Nothing when no peer shares a dx with the reference solver on a declared functional.
+    """
+    rows = [r for r in study.functionals if r.case == case]
+    ran = {
+        (case, s): [r.dx for r in study.runs if r.case == case and r.solver == s and r.has_results]
+        for s in {r.solver for r in rows}
+    }
+    diffs = solver_differences(rows, ran)
+    if not diffs:
+        return []
+    beyond = [d for d in diffs if d.finding == BEYOND]
+    blocks: list[Block] = [
+        Table(
+            f"{case}: functionals, the reference solver against each peer, with the numerical uncertainty",
+            list(COLUMNS),
+            table_rows(diffs),
+            note=(
+                "U = sqrt(U_ref² + U_peer²), each U the GCI band of that solver's value at this dx from its "
+                "own dx ladder (solution verification); a solver run at one dx has none. A difference "
+                "larger than U is not closed by refining either solver: it is a finding."
+            ),
+        )
+    ]
+    if beyond:
+        blocks.append(
+            Paragraph(
+                f"**{case}: {len(beyond)} of {len(diffs)} functionals differ between solvers by more than "
+                "the numerical uncertainty** — the differences this comparison exists to show:"
+            )
+        )
+        blocks.append(Bullets(tuple(d.sentence() for d in beyond)))
+    else:
+        judged = sum(d.finding != NOT_JUDGED for d in diffs)
+        blocks.append(
+            Paragraph(
+                f"{case}: no functional differs between solvers by more than the numerical uncertainty "
+                f"({judged} of {len(diffs)} could be judged)."
+            )
+        )
+    return blocks
