@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -150,3 +151,40 @@ def test_the_report_says_when_no_functional_differs(tmp_path: Path):
     blocks = difference_blocks(_study(tmp_path, rows), "gate_transfer")
     assert not any(isinstance(b, Bullets) for b in blocks)
     assert any("no functional differs" in b.text for b in blocks if isinstance(b, Paragraph))
+
+
+def test_a_time_read_off_the_samples_carries_their_interval():
+    # Both grids land on the same sample (GCI 0): the band is the output interval, not zero.
+    eq = FunctionalRow(
+        "g", "equalisation_time", "reference_sph", "s", verify([0.02, 0.01], [1.48, 1.48], 1.0)
+    )
+    eq = replace(eq, resolution=0.02)
+    near = solver_differences(
+        [eq, FunctionalRow("g", "equalisation_time", "pysph", "s", verify([0.02], [1.47], 1.0))]
+    )
+    far = solver_differences(
+        [eq, FunctionalRow("g", "equalisation_time", "pysph", "s", verify([0.02], [1.42], 1.0))]
+    )
+    assert near[0].uncertainty == pytest.approx(0.02) and near[0].finding == WITHIN
+    assert far[0].finding == BEYOND and "sampling resolution ±0.02 s" in far[0].sentence()
+
+
+def test_the_equalisation_and_settling_times_state_their_sampling_resolution():
+    import numpy as np
+    import xarray as xr
+
+    from validation.functionals import evaluate_functionals
+
+    case = load_case(GATE)
+    t = np.arange(0.0, 3.0001, 0.02)
+    level_a, level_b = np.maximum(1.0 - t / 1.5, 0.25), np.minimum(t / 6.0, 0.25)
+    ds = xr.Dataset(
+        {
+            "fluid_volume": (("time", "region"), np.column_stack([level_a * 1.0, level_b * 3.0])),
+            "kinetic_energy": ("time", np.exp(-((t - 1.0) ** 2))),
+        },
+        coords={"time": t, "region": ["tank_a", "tank_b"]},
+    )
+    values = {fv.label: fv for fv in evaluate_functionals(case, ds)}
+    assert values["equalisation_time"].resolution == pytest.approx(0.02)
+    assert values["peak_ke"].resolution == 0.0

@@ -62,6 +62,10 @@ class FunctionalValue:
     formal_order: float
     """Formal order of accuracy assumed for its grid-convergence study."""
     note: str = ""
+    resolution: float = 0.0
+    """The finest difference the value resolves [its units]: the output interval for a time read off the
+    samples as the first one that meets a condition (the crossing lies within one interval before it), 0 for
+    a value interpolated or refined between samples."""
 
 
 class _FunctionalBase(StrictModel):
@@ -75,8 +79,10 @@ class _FunctionalBase(StrictModel):
     def evaluate(self, ds: xr.Dataset, case: Case | None) -> list[FunctionalValue]:
         """The functional's values on one run's results (NaN with a note where it cannot be computed)."""
 
-    def _value(self, label: str, value: float, units: str, note: str = "") -> FunctionalValue:
-        return FunctionalValue(label, float(value), units, self.formal_order, note)
+    def _value(
+        self, label: str, value: float, units: str, note: str = "", resolution: float = 0.0
+    ) -> FunctionalValue:
+        return FunctionalValue(label, float(value), units, self.formal_order, note, resolution)
 
     def _missing(self, labels: list[str], units: list[str], note: str) -> list[FunctionalValue]:
         return [self._value(lab, math.nan, u, note) for lab, u in zip(labels, units, strict=True)]
@@ -228,7 +234,13 @@ class SettlingTime(_FunctionalBase):
         ts = metrics.settling_time(ds["time"].values, ds["kinetic_energy"].values, self.fraction, self.window)
         if ts is None:
             return [self._value(self.name, math.nan, "s", "the kinetic energy does not settle in the record")]
-        return [self._value(self.name, ts, "s")]
+        return [self._value(self.name, ts, "s", resolution=_sample_interval(ds))]
+
+
+def _sample_interval(ds: xr.Dataset) -> float:
+    """The largest interval between two output samples [s] (the resolution of a time read off them)."""
+    t = ds["time"].values
+    return float(np.max(np.diff(t))) if t.size > 1 else 0.0
 
 
 def region_levels(ds: xr.Dataset, regions: list[Region]) -> np.ndarray:
@@ -267,7 +279,7 @@ class EqualisationTime(_FunctionalBase):
         t_eq = metrics.time_of_first(ds["time"].values, diff, lambda d: d < self.fraction * diff[0])
         if t_eq is None:
             return [self._value(self.name, math.nan, "s", "the levels do not equalise in the record")]
-        return [self._value(self.name, t_eq, "s")]
+        return [self._value(self.name, t_eq, "s", resolution=_sample_interval(ds))]
 
 
 class BedPressure(_FunctionalBase):

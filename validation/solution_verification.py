@@ -265,6 +265,8 @@ class FunctionalRow:
     units: str
     verification: Verification
     notes: tuple[str, ...] = ()
+    resolution: float = 0.0
+    """The largest :attr:`~validation.functionals.FunctionalValue.resolution` along the ladder."""
 
     @property
     def gci(self) -> GCIResult | None:
@@ -294,7 +296,8 @@ def functional_rows(study_or_runs: Any, cases: Mapping[str, Case] | None = None)
             ver = verify([d for d, _ in pts], [fv.value for fv in fvs], fvs[0].formal_order, fvs[0].units)
             if ver.gci is not None:
                 notes += ver.gci.notes
-            rows.append(FunctionalRow(case_name, label, solver, fvs[0].units, ver, notes))
+            resolution = max(fv.resolution for fv in fvs)
+            rows.append(FunctionalRow(case_name, label, solver, fvs[0].units, ver, notes, resolution))
     return rows
 
 

@@ -5,8 +5,10 @@ the peak kinetic energy and its time, the equalisation time, ...) that the refer
 ran at a common dx, the difference d = phi_peer - phi_ref is weighed against the numerical uncertainty of
 the same functional from the solution verification (:mod:`validation.solution_verification`): each
 solver's GCI band at that dx, U_s (:meth:`~validation.solution_verification.Verification.band_at`), the two
-taken as independent, U = sqrt(U_ref^2 + U_peer^2), over the solvers whose ladder gives a band (a solver
-run at one dx has none; the row names which bands entered). Then
+taken as independent, U = sqrt(U_ref^2 + U_peer^2 + q^2), over the solvers whose ladder gives a band (a
+solver run at one dx has none; the row names which bands entered), with q the functional's sampling
+resolution (:attr:`~validation.functionals.FunctionalValue.resolution`: one output interval for a time read
+off the samples, whose GCI is zero when two grids land on the same sample). Then
 
 * |d| > U: the solvers **differ beyond the numerical uncertainty** (:data:`BEYOND`): refining either
   solver within its own convergence behaviour would not close the gap, so it is a difference of the
@@ -82,6 +84,8 @@ class SolverDifference:
     """The reference solver's GCI band at ``dx`` (NaN: its ladder gives none)."""
     peer_band: float
     """The peer's GCI band at ``dx`` (NaN: its ladder gives none)."""
+    resolution: float = 0.0
+    """The functional's sampling resolution q [its units] (0 for interpolated values)."""
 
     @property
     def difference(self) -> float:
@@ -96,9 +100,11 @@ class SolverDifference:
 
     @property
     def uncertainty(self) -> float:
-        """U = sqrt of the sum of the finite bands squared; NaN when neither solver has a band."""
+        """U = sqrt(sum of the finite bands squared + q^2); NaN when neither solver has a band."""
         bands = self.bands
-        return math.sqrt(sum(b * b for b in bands.values())) if bands else math.nan
+        if not bands:
+            return math.nan
+        return math.sqrt(sum(b * b for b in bands.values()) + self.resolution**2)
 
     @property
     def why_not_judged(self) -> str:
@@ -128,6 +134,8 @@ class SolverDifference:
             )
         sources = " and ".join(f"{s}'s GCI ±{b:.3g}{unit}" for s, b in self.bands.items())
         unbanded = [s for s in (self.reference, self.peer) if s not in self.bands]
+        if self.resolution > 0.0:
+            sources += f" and the sampling resolution ±{self.resolution:.3g}{unit}"
         if unbanded:
             sources += f"; {' and '.join(unbanded)} has one resolution, no band"
         verb = "differ" if self.finding == BEYOND else "agree"
@@ -182,6 +190,7 @@ def solver_differences(
                     peer_value=_value_at(row, dx),
                     reference_band=ref.verification.band_at(dx),
                     peer_band=row.verification.band_at(dx),
+                    resolution=max(ref.resolution, row.resolution),
                 )
             )
     return out

@@ -198,16 +198,19 @@ def difference_blocks(study: Study, case: str) -> list[Block]:
     if not diffs:
         return []
     beyond = [d for d in diffs if d.finding == BEYOND]
+    judged = sum(d.finding != NOT_JUDGED for d in diffs)
     blocks: list[Block] = [
         Table(
             f"{case}: functionals, the reference solver against each peer, with the numerical uncertainty",
             list(COLUMNS),
             table_rows(diffs),
             note=(
-                "U = sqrt(U_ref² + U_peer²), each U the GCI band of that solver's value at this dx from its "
-                "own dx ladder (solution verification); a solver run at one dx has none. A difference "
-                "larger than U is not closed by refining either solver: it is a finding."
+                "U = sqrt(U_ref² + U_peer² + q²), each U the GCI band of that solver's value at this dx from "
+                "its own dx ladder (solution verification; a solver run at one dx has none) and q the "
+                "sampling resolution of a time read off the output samples. A difference larger than U is "
+                "not closed by refining either solver: it is a finding."
             ),
+            collapsed=judged == 0,
         )
     ]
     if beyond:
@@ -219,7 +222,6 @@ def difference_blocks(study: Study, case: str) -> list[Block]:
         )
         blocks.append(Bullets(tuple(d.sentence() for d in beyond)))
     else:
-        judged = sum(d.finding != NOT_JUDGED for d in diffs)
         blocks.append(
             Paragraph(
                 f"{case}: no functional differs between solvers by more than the numerical uncertainty "
