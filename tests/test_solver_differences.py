@@ -10,7 +10,7 @@ import pytest
 
 from validation.case import CASES_DIR, CaseError, load_case, parse_case
 from validation.evaluate import case_solvers, nightly_only, solver_ladder
-from validation.nightly import plan_nightly
+from validation.nightly import describe_plan, plan_nightly
 from validation.report import build_document
 from validation.report.comparison import difference_blocks
 from validation.report.document import Bullets, Paragraph, Table
@@ -35,6 +35,8 @@ def test_pysph_runs_the_gate_in_the_nightly_only():
     assert [(t.variant, t.dx) for t in peer] == [("default", 0.02)]
     assert peer[0].limit_s(1800.0) == 7200.0 and peer[0].limit_s(9000.0) == 9000.0
     assert all(t.limit_s(1800.0) == 1800.0 for t in tasks if t.solver != "pysph")
+    assert "gate_transfer pysph default dx=0.02" in describe_plan(peer, [], Path("/nonexistent"))
+    assert describe_plan(peer, [], Path("/nonexistent")).endswith("to run (limit 7200 s)")
     default_tasks, _ = plan_nightly([GATE], ladder="default")
     assert not [t for t in default_tasks if t.solver == "pysph"]
 

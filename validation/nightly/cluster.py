@@ -124,7 +124,9 @@ def run_tasks(
 ) -> list[dict[str, Any]]:
     """Submit every unfinished task to ``client`` and wait, printing done / running / failed as they change.
 
-    Returns one outcome per task, in the order of ``tasks`` (see
+    ``timeout_s`` is each run's wall-clock limit; a task whose case sets a longer one
+    (``convergence.nightly_solvers``, :meth:`NightlyTask.limit_s`) gets that. Returns one outcome per task,
+    in the order of ``tasks`` (see
     :func:`~validation.nightly.execute.execute_task`), after landing its files under ``root``. A task that
     Dask itself could not run (its worker died) is a failed outcome with the exception as its reason.
     """

@@ -198,6 +198,7 @@ def describe_plan(tasks: Sequence[NightlyTask], notes: Sequence[str], root: Path
         rec = read_record(task.folder(root))
         state = "finished run on disk (reused if inputs unchanged)" if rec and rec.has_results else "to run"
         over = json.dumps(task.overrides, sort_keys=True) if task.overrides else "{}"
-        lines.append(f"  [{k:>3}] {task.describe():<52} overrides {over:<48} {state}")
+        limit = f" (limit {task.timeout_s:g} s)" if task.timeout_s else ""
+        lines.append(f"  [{k:>3}] {task.describe():<52} overrides {over:<48} {state}{limit}")
     lines += [f"  note: {n}" for n in notes]
     return "\n".join(lines)
