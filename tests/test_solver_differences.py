@@ -143,7 +143,7 @@ def test_the_report_states_each_finding_in_a_sentence(tmp_path: Path):
     assert [r[0] for r in table.rows] == ["peak_ke", "lvl"]
     assert [r[-1] for r in table.rows] == [BEYOND, WITHIN]
     lead = next(b for b in blocks if isinstance(b, Paragraph))
-    assert "1 of 2 functionals differ between solvers by more than the numerical uncertainty" in lead.text
+    assert "1 of 2 functional comparisons differ by more than the numerical uncertainty" in lead.text
     (finding,) = next(b for b in blocks if isinstance(b, Bullets)).items
     assert finding.startswith("pysph and reference_sph differ on peak_ke at dx = 0.02 m")
 

@@ -216,7 +216,7 @@ def difference_blocks(study: Study, case: str) -> list[Block]:
     if beyond:
         blocks.append(
             Paragraph(
-                f"**{case}: {len(beyond)} of {len(diffs)} functionals differ between solvers by more than "
+                f"**{case}: {len(beyond)} of {len(diffs)} functional comparisons differ by more than "
                 "the numerical uncertainty** — the differences this comparison exists to show:"
             )
         )
@@ -224,7 +224,7 @@ def difference_blocks(study: Study, case: str) -> list[Block]:
     else:
         blocks.append(
             Paragraph(
-                f"{case}: no functional differs between solvers by more than the numerical uncertainty "
+                f"{case}: no functional differs between the solvers by more than the numerical uncertainty "
                 f"({judged} of {len(diffs)} could be judged)."
             )
         )
