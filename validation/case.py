@@ -23,6 +23,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
+import numpy as np
 import yaml
 from pydantic import Field, ValidationError
 
@@ -30,17 +31,21 @@ from validation.case_parts import (  # noqa: F401 - the parts are part of the ca
     EOS,
     Convergence,
     DeltaSPH,
+    DomainBox,
     Fluid,
     FluidBlock,
     Gauge,
     GlobalQuantity,
+    GrowingH,
     Health,
+    InitialFields,
     LinearEOS,
     MieGruneisenEOS,
     MotionRow,
     MovingBody,
     Numerics,
     Part,
+    Plate,
     PointProbe,
     Probes,
     Region,
@@ -53,6 +58,7 @@ from validation.case_parts import (  # noqa: F401 - the parts are part of the ca
     Vec2,
 )
 from validation.checks import CheckSpec, ConvergenceCheck  # noqa: F401 - ConvergenceCheck re-exported
+from validation.expressions import ExpressionError, compile_expression, resolve_constants
 from validation.functionals import FUNCTIONAL_KINDS, Functional, check_functionals
 from validation.kinds import REFERENCE_KINDS, Reference
 from validation.reference_data import Comparison, check_comparisons
@@ -75,9 +81,31 @@ class Case(StrictModel):
     name: str = Field(pattern=r"^[a-z][a-z0-9_]*$", description="Case identifier.")
     description: str = Field(min_length=10, description="What the case is and why it matters.")
     dimension: Literal[2] = Field(2, description="Spatial dimension (2; 3 reserved).")
-    gravity: float = Field(gt=0.0, description="Gravitational acceleration g [m/s^2], acting in -y.")
+    gravity: float = Field(
+        ge=0.0,
+        description="Gravitational acceleration g [m/s^2], acting in -y; 0 for a case without gravity.",
+    )
+    body_force: Vec2 = Field(
+        (0.0, 0.0),
+        description="Body force per unit mass (fx, fy) [m/s^2], added to gravity (drives a channel).",
+    )
     t_end: float = Field(gt=0.0, description="End time [s].")
     fluid: Fluid
+    space: DomainBox | None = Field(
+        None,
+        alias="domain",
+        description="The domain box and its periodic axes (needed by a case without tanks).",
+    )
+    constants: dict[str, float | str] = Field(
+        default_factory=dict,
+        description=(
+            "Named constants of the initial fields and the checks: numbers or expressions of each other and "
+            "of g, rho0, nu and c0 (the case's gravity, reference density, viscosity and sound speed)."
+        ),
+    )
+    initial: InitialFields = Field(
+        default_factory=InitialFields, description="Initial velocity, pressure and free-surface fields."
+    )
     geometry: list[Part] = Field(min_length=1, description="Named parts of the case.")
     probes: Probes
     numerics: Numerics
@@ -109,8 +137,19 @@ class Case(StrictModel):
     def moving_bodies(self) -> list[MovingBody]:
         return self.parts(MovingBody)
 
+    @property
+    def plates(self) -> list[Plate]:
+        return self.parts(Plate)
+
+    def periodic(self, axis: str) -> bool:
+        """Whether the domain is periodic along ``axis`` (``"x"`` or ``"y"``)."""
+        return self.space is not None and self.space.is_periodic(axis)
+
     def domain(self) -> tuple[float, float, float, float]:
-        """Bounding box (x_min, x_max, y_min, y_max) [m] of the tanks' inner regions."""
+        """Box (x_min, x_max, y_min, y_max) [m]: ``domain.box`` when the case gives one, else the bounding box
+        of the tanks' inner regions."""
+        if self.space is not None and self.space.box is not None:
+            return self.space.box
         xs = [t.origin[0] for t in self.tanks] + [t.origin[0] + t.size[0] for t in self.tanks]
         ys = [t.origin[1] for t in self.tanks] + [t.origin[1] + t.size[1] for t in self.tanks]
         return min(xs), max(xs), min(ys), max(ys)
@@ -151,7 +190,18 @@ def _path_str(loc: tuple[Any, ...]) -> str:
 
 def _clean_loc(loc: tuple[Any, ...]) -> tuple[Any, ...]:
     """Drop pydantic's discriminator tags (``geometry.2.tank.size`` -> ``geometry[2].size``)."""
-    tags = {"fluid_block", "tank", "moving_body", "tait", "linear", "mie_gruneisen", *REFERENCE_KINDS}
+    tags = {
+        "fluid_block",
+        "tank",
+        "moving_body",
+        "h_fixed",
+        "h_growing",
+        "plate",
+        "tait",
+        "linear",
+        "mie_gruneisen",
+        *REFERENCE_KINDS,
+    }
     tags |= set(FUNCTIONAL_KINDS)
     return tuple(x for i, x in enumerate(loc) if not (isinstance(x, str) and x in tags and i > 0))
 
@@ -213,14 +263,21 @@ def _check_consistency(case: Case) -> list[tuple[tuple[Any, ...], str]]:
     for i, p in enumerate(case.geometry):
         if names.count(p.name) > 1:
             problems.append((("geometry", i, "name"), f"duplicate part name {p.name!r}"))
-    if not case.tanks:
-        problems.append((("geometry",), "a case needs at least one tank"))
+    has_box = case.space is not None and case.space.box is not None
+    if not case.tanks and not has_box:
+        problems.append((("geometry",), "a case needs at least one tank, or a domain box (domain.box)"))
         return problems
     if not case.fluid_blocks:
         problems.append((("geometry",), "a case needs at least one fluid block"))
     domain = case.domain()
     spacings = [case.numerics.dx, *case.convergence.default, *case.convergence.nightly]
     coarsest = max(spacings)
+    problems += _check_space(case, spacings)
+    problems += _check_ladder_h(case, spacings)
+    constants, constant_problems = _constants(case)
+    problems += constant_problems
+    if not constant_problems:
+        problems += _check_initial(case, constants)
     for i, p in enumerate(case.geometry):
         if isinstance(p, FluidBlock):
             x0, y0 = p.origin
@@ -229,10 +286,19 @@ def _check_consistency(case: Case) -> list[tuple[tuple[Any, ...], str]]:
                 t.origin[0] - 1e-9 <= x0 and x1 <= t.origin[0] + t.size[0] + 1e-9 and t.origin[1] - 1e-9 <= y0
                 for t in case.tanks
             )
-            if not in_a_tank:
+            if case.tanks and not in_a_tank:
                 problems.append(
                     (("geometry", i), f"fluid block {p.name!r} overlaps a wall (not inside a tank)")
                 )
+            if has_box and not (_inside(x0, y0, domain) and _inside(x1, y1, domain)):
+                problems.append((("geometry", i), f"fluid block {p.name!r} leaves the domain box"))
+            for plate in case.plates:
+                overlaps_x = x0 < plate.x_range[1] and plate.x_range[0] < x1
+                crosses = y0 < plate.y - 1e-9 if plate.side == "below" else y1 > plate.y + 1e-9
+                if overlaps_x and crosses:
+                    problems.append(
+                        (("geometry", i), f"fluid block {p.name!r} reaches into plate {plate.name!r}")
+                    )
             for _j, body in enumerate(case.geometry):
                 if isinstance(body, MovingBody):
                     bx0, by0 = body.origin
@@ -294,6 +360,132 @@ def _check_consistency(case: Case) -> list[tuple[tuple[Any, ...], str]]:
     if math.isclose(case.c0, 0.0):
         problems.append((("fluid", "sound_speed"), "sound speed must be positive"))
     problems += check_functionals(case) + check_comparisons(case)
+    return problems
+
+
+def _check_space(case: Case, spacings: list[float]) -> list[tuple[tuple[Any, ...], str]]:
+    """The periodic box: whole cells of every ladder dx along a periodic axis, no tank walls across it."""
+    problems: list[tuple[tuple[Any, ...], str]] = []
+    if case.space is None or case.space.box is None:
+        return problems
+    x0, x1, y0, y1 = case.space.box
+    for axis, length in (("x", x1 - x0), ("y", y1 - y0)):
+        if not case.periodic(axis):
+            continue
+        for spacing in sorted(set(spacings)):
+            cells = length / spacing
+            if abs(cells - round(cells)) > 1e-6 * max(1.0, cells):
+                problems.append(
+                    (
+                        ("domain", "box"),
+                        f"the period {length} m along {axis} is not a whole number of dx = {spacing} m cells "
+                        "(the lattice would not tile across the seam)",
+                    )
+                )
+        if case.tanks:
+            problems.append(
+                (
+                    ("domain", "periodic"),
+                    f"periodic in {axis} with a tank: its side walls would cut the period "
+                    "(use plates for walls along a periodic direction)",
+                )
+            )
+        if axis == "y" and case.plates:
+            problems.append(
+                (("domain", "periodic"), "periodic in y with a plate: the plate would cut the period")
+            )
+    for k, p in enumerate(case.geometry):
+        spans = isinstance(p, Plate) and abs(p.x_range[0] - x0) <= 1e-9 and abs(p.x_range[1] - x1) <= 1e-9
+        if isinstance(p, Plate) and case.periodic("x") and not spans:
+            problems.append(
+                (
+                    (("geometry", k, "x_range")),
+                    f"plate {p.name!r} must span the period box in x, [{x0}, {x1}]",
+                )
+            )
+    return problems
+
+
+def _check_ladder_h(case: Case, spacings: list[float]) -> list[tuple[tuple[Any, ...], str]]:
+    """h / dx along the ladders within the schema's bounds (0.5, 4]."""
+    problems: list[tuple[tuple[Any, ...], str]] = []
+    for spacing in sorted(set(spacings)):
+        ratio = case.convergence.h_over_dx_at(spacing, case.numerics)
+        if not 0.5 < ratio <= 4.0:
+            problems.append(
+                (
+                    ("convergence", "h_rule"),
+                    f"the h rule gives h/dx = {ratio:.3g} at dx = {spacing} m (must lie in (0.5, 4])",
+                )
+            )
+    return problems
+
+
+def given_constants(case: Case) -> dict[str, float]:
+    """The names every case's expressions may use besides its own constants: g, rho0, nu and c0."""
+    return {"g": case.gravity, "rho0": case.fluid.rho0, "nu": case.fluid.viscosity, "c0": case.c0}
+
+
+def case_constants(case: Case) -> dict[str, float]:
+    """The case's named constants resolved to numbers, with g, rho0, nu and c0 (:func:`given_constants`).
+
+    >>> sorted(case_constants(load_case(CASES_DIR / "hydrostatic_tank.yaml")))
+    ['c0', 'g', 'nu', 'rho0']
+    """
+    return resolve_constants(case.constants, given_constants(case), variables=("x", "y", "t"))
+
+
+def _constants(case: Case) -> tuple[dict[str, float], list[tuple[tuple[Any, ...], str]]]:
+    try:
+        return case_constants(case), []
+    except ExpressionError as exc:
+        name = next((n for n in case.constants if exc.message.startswith(f"constant {n!r}")), None)
+        loc = ("constants", name) if name is not None else ("constants",)
+        return {}, [(loc, str(exc))]
+
+
+def _check_initial(case: Case, constants: dict[str, float]) -> list[tuple[tuple[Any, ...], str]]:
+    """Each initial field compiles with the case's constants and its own variables; eta names fluid blocks."""
+    problems: list[tuple[tuple[Any, ...], str]] = []
+    init = case.initial
+    for field in ("vx", "vy", "pressure"):
+        text = getattr(init, field)
+        if text is None:
+            continue
+        try:
+            compile_expression(text, constants, InitialFields.VARIABLES[field])
+        except ExpressionError as exc:
+            problems.append((("initial", field), str(exc)))
+    blocks = {b.name: b for b in case.fluid_blocks}
+    for name, text in init.eta.items():
+        if name not in blocks:
+            problems.append((("initial", "eta", name), f"{name!r} is not a fluid block of this case"))
+            continue
+        try:
+            eta = compile_expression(text, constants, InitialFields.VARIABLES["eta"])
+        except ExpressionError as exc:
+            problems.append((("initial", "eta", name), str(exc)))
+            continue
+        block = blocks[name]
+        xs = np.linspace(block.origin[0], block.origin[0] + block.size[0], 401)
+        try:
+            top = block.size[1] + eta(x=xs)
+        except ExpressionError as exc:
+            problems.append((("initial", "eta", name), str(exc)))
+            continue
+        if np.min(top) <= 0.0:
+            problems.append(
+                (
+                    ("initial", "eta", name),
+                    f"the surface dips below the bottom of block {name!r} (depth <= 0)",
+                )
+            )
+        if case.tanks:
+            wall_top = min(t.origin[1] + t.size[1] for t in case.tanks)
+            if block.origin[1] + np.max(top) > wall_top:
+                problems.append(
+                    (("initial", "eta", name), f"the surface of block {name!r} rises above a tank wall")
+                )
     return problems
 
 

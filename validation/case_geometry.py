@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 if TYPE_CHECKING:
-    from validation.case import Case, FluidBlock, MovingBody, Region
+    from validation.case import Case, FluidBlock, MovingBody, Plate, Region
 
 
 class NotApplicable(Exception):  # noqa: N818 - a verdict, not an error
@@ -139,3 +139,60 @@ def gate_opening(case: Case, gate: str | None = None) -> Callable[[float], float
         body = part(case, gate)
     base = floor(case)
     return lambda t: max(body.origin[1] + body.displacement(t)[1] - base, 0.0)
+
+
+def block_lattice(
+    block: FluidBlock, dx: float, eta: Callable[..., np.ndarray] | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """Particle positions [m] of a fluid block at spacing ``dx`` (the filling rule of :class:`FluidBlock`).
+
+    The cell-centred lattice origin + (i + 1/2, j + 1/2) dx of the block; with a free surface ``eta`` (a
+    compiled expression of x, :mod:`validation.expressions`) the lattice is extended upwards and a particle is
+    kept where its cell centre lies below y = origin_y + height + eta(x), so that the surface follows eta to
+    half a spacing. Without ``eta`` it is the rectangle's lattice.
+
+    >>> from validation.case_parts import FluidBlock
+    >>> from validation.expressions import compile_expression
+    >>> b = FluidBlock(kind="fluid_block", name="w", origin=(0.0, 0.0), size=(0.4, 0.2))
+    >>> x, y = block_lattice(b, 0.1)
+    >>> x.size
+    8
+    >>> x, y = block_lattice(b, 0.1, compile_expression("0.1*x/0.4", {}, ("x",)))
+    >>> [int(np.sum(np.isclose(x, xc))) for xc in (0.05, 0.15, 0.25, 0.35)]
+    [2, 2, 3, 3]
+    """
+    nx = int(np.floor(block.size[0] / dx + 1e-9))
+    xs = block.origin[0] + (np.arange(nx) + 0.5) * dx
+    if eta is None:
+        ny = int(np.floor(block.size[1] / dx + 1e-9))
+        gx, gy = np.meshgrid(xs, block.origin[1] + (np.arange(ny) + 0.5) * dx)
+        return gx.ravel().copy(), gy.ravel().copy()
+    top = block.origin[1] + block.size[1] + np.broadcast_to(eta(x=xs), xs.shape)
+    ny = int(np.ceil((float(np.max(top)) - block.origin[1]) / dx)) + 1
+    gx, gy = np.meshgrid(xs, block.origin[1] + (np.arange(ny) + 0.5) * dx)
+    keep = gy < top[None, :]
+    return gx[keep].copy(), gy[keep].copy()
+
+
+def plate_layers(plate: Plate, dx: float, support: float) -> int:
+    """Layers of a plate at ``dx``: its own ``layers``, else ceil(support / dx), the kernel's reach."""
+    if plate.layers is not None:
+        return plate.layers
+    return int(np.ceil(support / dx - 1e-9))
+
+
+def plate_lattice(plate: Plate, dx: float, layers: int) -> tuple[np.ndarray, np.ndarray]:
+    """Wall-particle positions [m] of a plate: x_min + (i + 1/2) dx, y -/+ (k + 1/2) dx for k < ``layers``.
+
+    >>> from validation.case_parts import Plate
+    >>> p = Plate(kind="plate", name="floor", y=0.0, x_range=(0.0, 0.4), side="below")
+    >>> x, y = plate_lattice(p, 0.1, 2)
+    >>> x.size, sorted(set(np.round(y, 3).tolist()))
+    (8, [-0.15, -0.05])
+    """
+    nx = int(np.floor((plate.x_range[1] - plate.x_range[0]) / dx + 1e-9))
+    xs = plate.x_range[0] + (np.arange(nx) + 0.5) * dx
+    sign = -1.0 if plate.side == "below" else 1.0
+    ys = plate.y + sign * (np.arange(layers) + 0.5) * dx
+    gx, gy = np.meshgrid(xs, ys)
+    return gx.ravel().copy(), gy.ravel().copy()

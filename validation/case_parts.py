@@ -8,10 +8,12 @@ them with the checks; this module knows nothing of checks or files.
 from __future__ import annotations
 
 import math
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, ClassVar, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, field_validator, model_validator
+
+from validation.expressions import ExpressionStr
 
 Vec2 = tuple[float, float]
 
@@ -95,7 +97,15 @@ class Fluid(StrictModel):
 
 
 class FluidBlock(StrictModel):
-    """A rectangle of fluid at rest, filled on a cell-centred lattice of the run's spacing dx."""
+    """A rectangle of fluid, filled on a cell-centred lattice of the run's spacing dx.
+
+    The lattice is that of the rectangle: particles at ``origin + (i + 1/2, j + 1/2) dx``. With an
+    ``initial.eta`` entry for the block (:class:`InitialFields`) its top follows the free surface
+    ``y = origin_y + height + eta(x)``: the lattice is extended upwards and a particle is kept where its cell
+    centre lies below that surface, so each column holds the cells whose centres are under it (the column's
+    volume is right to half a spacing). The fluid is at rest unless ``initial.vx`` / ``initial.vy`` say
+    otherwise.
+    """
 
     kind: Literal["fluid_block"]
     name: str = Field(description="Name of the part.")
@@ -192,7 +202,104 @@ class MovingBody(StrictModel):
         )
 
 
-Part = Annotated[FluidBlock | Tank | MovingBody, Field(discriminator="kind")]
+class Plate(StrictModel):
+    """A flat horizontal wall: ``layers`` rows of wall particles on the solid side of the surface ``y``.
+
+    The particles sit at ``x_min + (i + 1/2) dx`` for x_min <= x <= x_max and at ``y -/+ (k + 1/2) dx``
+    (``side: below``: the solid is below ``y`` and the fluid above it; ``side: above``: the other way round).
+    Across a periodic x-direction the plate should span the whole period box, so that its rows tile the seam.
+    """
+
+    kind: Literal["plate"]
+    name: str = Field(description="Name of the part.")
+    y: float = Field(description="Height of the wall surface [m] (where the fluid meets the wall).")
+    x_range: Vec2 = Field(description="(x_min, x_max) of the plate [m].")
+    side: Literal["below", "above"] = Field(
+        description="Where the solid is: 'below' the surface (a floor) or 'above' it (a lid)."
+    )
+    layers: int | None = Field(
+        None,
+        ge=1,
+        le=32,
+        description=(
+            "Number of wall-particle layers [-]; default: enough to cover the kernel support at every dx "
+            "(ceil(support / dx), which grows along a growing-h/dx ladder)."
+        ),
+    )
+
+    @field_validator("x_range")
+    @classmethod
+    def _ordered(cls, v: Vec2) -> Vec2:
+        if v[1] <= v[0]:
+            raise ValueError("x_range must be (x_min, x_max) with x_max > x_min")
+        return v
+
+
+Part = Annotated[FluidBlock | Tank | MovingBody | Plate, Field(discriminator="kind")]
+
+
+# ------------------------------------------------------------------------------------- domain, initial
+
+
+Axis = Literal["x", "y"]
+
+
+class DomainBox(StrictModel):
+    """The case's domain box, and the directions in which it is periodic.
+
+    ``box: [x_min, x_max, y_min, y_max]`` [m]. Along a periodic axis the box is the period: a particle that
+    leaves one side enters the other, and neighbours are found across the seam. Along an axis that is not
+    periodic the box is the region a fluid particle may not leave (a run's health check), which the run
+    widens by its wall layers and two kernel supports. A case without tanks (a periodic box, a free drop)
+    needs a box.
+    """
+
+    box: tuple[float, float, float, float] | None = Field(
+        None, description="(x_min, x_max, y_min, y_max) [m]."
+    )
+    periodic: list[Axis] = Field(default_factory=list, description="Periodic axes: [], [x], [y] or [x, y].")
+
+    @model_validator(mode="after")
+    def _box(self) -> DomainBox:
+        if self.periodic and self.box is None:
+            raise ValueError(f"periodic in {', '.join(self.periodic)} needs the period box: give domain.box")
+        if len(set(self.periodic)) != len(self.periodic):
+            raise ValueError("periodic: an axis is named twice")
+        if self.box is not None:
+            x0, x1, y0, y1 = self.box
+            if not (x1 > x0 and y1 > y0):
+                raise ValueError("box must be [x_min, x_max, y_min, y_max] with x_max > x_min, y_max > y_min")
+        return self
+
+    def is_periodic(self, axis: Axis) -> bool:
+        return axis in self.periodic
+
+
+class InitialFields(StrictModel):
+    """Initial fields: expressions of x, y and the case's named ``constants`` (:mod:`validation.expressions`).
+
+    Each is evaluated at the fluid particles' initial positions, at t = 0 (the names x and y; t is not a
+    variable here). Left out, a velocity is zero and the pressure is the solver's own initial state (the
+    hydrostatic one below the local free surface). ``pressure`` [Pa] is converted to the initial density by
+    the inverse of the case's equation of state (``reference_solver.eos.density_from_pressure``); it is the
+    whole pressure (hydrostatic part included, if any). ``eta`` maps a fluid block's name to its free-surface
+    elevation eta(x) [m] above the block's flat top (see :class:`FluidBlock` for the filling rule).
+    """
+
+    vx: ExpressionStr | None = Field(None, description="Initial x-velocity u(x, y) [m/s].")
+    vy: ExpressionStr | None = Field(None, description="Initial y-velocity v(x, y) [m/s].")
+    pressure: ExpressionStr | None = Field(None, description="Initial pressure p(x, y) [Pa].")
+    eta: dict[str, ExpressionStr] = Field(
+        default_factory=dict, description="Fluid block name -> free-surface elevation eta(x) [m]."
+    )
+
+    #: The variables each field may use.
+    VARIABLES: ClassVar[dict[str, tuple[str, ...]]] = {
+        "vx": ("x", "y"),
+        "vy": ("x", "y"),
+        "pressure": ("x", "y"),
+        "eta": ("x",),
+    }
 
 
 # ---------------------------------------------------------------------------------------------- probes
@@ -309,13 +416,72 @@ class Numerics(StrictModel):
     beta: float = Field(0.0, ge=0.0, le=2.0, description="Artificial viscosity beta [-].")
     delta_sph: DeltaSPH = Field(default_factory=DeltaSPH, description="Density diffusion.")
     boundary: Literal["dynamic", "adami"] = Field("adami", description="Wall boundary condition.")
+    wall_slip: Literal["no_slip", "free_slip"] = Field(
+        "no_slip",
+        description=(
+            "Velocity the walls impose on the fluid (Adami et al. 2012's ghost velocity): 'no_slip' mirrors "
+            "the whole velocity, 'free_slip' only the normal component."
+        ),
+    )
+    kernel_correction: Literal["none", "bonet_lok"] = Field(
+        "none", description="Kernel-gradient correction: none, or Bonet & Lok (1999)."
+    )
     steady_stop: SteadyStop | None = Field(None, description="Optional steady-state stop.")
     health: Health = Field(default_factory=Health, description="Run health thresholds.")
 
 
+class GrowingH(StrictModel):
+    """h proportional to dx^beta along the ladder (0 < beta < 1): h / dx grows as dx falls.
+
+    Quinlan, Basa & Lastiwka (2006), Int. J. Numer. Meth. Engng 66, 2064-2085: at fixed h / dx the
+    particle discretisation error reaches a floor independent of h; it vanishes only as the number of
+    neighbours grows, which h ~ dx^beta with beta < 1 makes it do.
+    """
+
+    growing: float = Field(gt=0.0, lt=1.0, description="The exponent beta of h ~ dx^beta [-].")
+
+
+def _h_rule_tag(v: Any) -> str:
+    return "h_fixed" if isinstance(v, str) else "h_growing"
+
+
+#: ``fixed`` or ``{growing: beta}`` (tagged so that an error names one form, not both).
+HRule = Annotated[
+    Annotated[Literal["fixed"], Tag("h_fixed")] | Annotated[GrowingH, Tag("h_growing")],
+    Discriminator(_h_rule_tag),
+]
+
+
 class Convergence(StrictModel):
+    """The dx ladders and the h/dx rule along them.
+
+    ``h_rule: fixed`` keeps h = h_over_dx dx at every dx; ``h_rule: {growing: beta}`` keeps
+    h = h_over_dx dx0 (dx / dx0)^beta, dx0 the case's default ``numerics.dx``, so h / dx =
+    h_over_dx (dx / dx0)^(beta - 1) (:meth:`h_over_dx_at`). Every run records the h it used.
+    """
+
     default: list[float] = Field(description="dx ladder [m] of `make validate` (ratio 2).")
     nightly: list[float] = Field(default_factory=list, description="dx ladder [m] of the nightly.")
+    h_rule: HRule = Field(
+        "fixed", description="How h follows dx along the ladders: 'fixed' h/dx, or {growing: beta}."
+    )
+
+    def h_over_dx_at(self, dx: float, numerics: Numerics) -> float:
+        """h / dx [-] of a run at spacing ``dx`` under the ladder's rule (``numerics`` at the default dx).
+
+        >>> n = Numerics(dx=0.02, h_over_dx=1.3)
+        >>> Convergence(default=[0.04, 0.02, 0.01]).h_over_dx_at(0.01, n)
+        1.3
+        >>> round(Convergence(default=[0.04, 0.02, 0.01], h_rule={"growing": 0.5}).h_over_dx_at(0.01, n), 6)
+        1.838478
+        """
+        if isinstance(self.h_rule, GrowingH):
+            return numerics.h_over_dx * (dx / numerics.dx) ** (self.h_rule.growing - 1.0)
+        return numerics.h_over_dx
+
+    def h_rule_label(self) -> str:
+        """``fixed`` or ``growing(beta)``: the rule as recorded with each run and convergence row."""
+        return f"growing({self.h_rule.growing:g})" if isinstance(self.h_rule, GrowingH) else "fixed"
 
     @field_validator("default", "nightly")
     @classmethod

@@ -12,9 +12,11 @@ from typing import Any
 
 import numpy as np
 
+from validation import case_geometry as geo
 from validation import provenance
 from validation.adapters.base import Progress, RunOutput, particle_run_output
-from validation.case import Case, Numerics
+from validation.case import Case, InitialFields, Numerics, case_constants
+from validation.expressions import compile_expression
 
 
 def apply_overrides(numerics: Numerics, overrides: dict[str, Any]) -> Numerics:
@@ -24,19 +26,45 @@ def apply_overrides(numerics: Numerics, overrides: dict[str, Any]) -> Numerics:
     return Numerics.model_validate({**numerics.model_dump(), **overrides})
 
 
-def build_setup(case: Case, dx: float) -> Any:
-    """Fluid, wall and body particles of ``case`` at spacing ``dx`` (reference_solver dataclasses)."""
-    from reference_solver import FluidParticles, MovingBody, Setup, WallParticles
-    from reference_solver.geometry import fluid_block, rectangle_body, tank_walls
+def h_over_dx(case: Case, numerics: Numerics, dx: float) -> float:
+    """h / dx of a run at ``dx``: the ladder's h rule (``convergence.h_rule``) applied to ``numerics``."""
+    return case.convergence.h_over_dx_at(dx, numerics)
 
+
+def support_radius(case: Case, numerics: Numerics, dx: float) -> float:
+    """Kernel support radius [m] of a run at ``dx``."""
+    from reference_solver.kernels import KERNEL_RADIUS
+
+    return KERNEL_RADIUS[numerics.kernel] * h_over_dx(case, numerics, dx) * dx
+
+
+def build_setup(case: Case, dx: float, numerics: Numerics | None = None) -> Any:
+    """Fluid, wall and body particles of ``case`` at spacing ``dx`` (reference_solver dataclasses).
+
+    Fluid blocks follow the filling rule of :class:`validation.case_parts.FluidBlock`
+    (:func:`validation.case_geometry.block_lattice`); plates get enough layers for the kernel support of
+    ``numerics`` (the case's own by default) at ``dx``.
+    """
+    from reference_solver import FluidParticles, MovingBody, Setup, WallParticles
+    from reference_solver.geometry import rectangle_body, tank_walls
+
+    numerics = numerics or case.numerics
+    constants = case_constants(case)
     fx, fy = [], []
     for block in case.fluid_blocks:
-        x, y = fluid_block(block.origin, block.size, dx)
+        text = case.initial.eta.get(block.name)
+        eta = None if text is None else compile_expression(text, constants, InitialFields.VARIABLES["eta"])
+        x, y = geo.block_lattice(block, dx, eta)
         fx.append(x)
         fy.append(y)
     wx, wy = [], []
     for tank in case.tanks:
         x, y, _, _ = tank_walls(tank.origin, tank.size, dx, tank.layers)
+        wx.append(x)
+        wy.append(y)
+    support = support_radius(case, numerics, dx)
+    for plate in case.plates:
+        x, y = geo.plate_lattice(plate, dx, geo.plate_layers(plate, dx, support))
         wx.append(x)
         wy.append(y)
     bodies = []
@@ -54,21 +82,70 @@ def build_setup(case: Case, dx: float) -> Any:
                 spacing=body.spacing,
             )
         )
+    x, y = np.concatenate(fx), np.concatenate(fy)
     return Setup(
-        fluid=FluidParticles(np.concatenate(fx), np.concatenate(fy)),
+        fluid=FluidParticles(x, y, **initial_state(case, x, y, constants)),
         walls=WallParticles(np.concatenate(wx), np.concatenate(wy)) if wx else None,
         bodies=tuple(bodies),
     )
 
 
+def initial_state(case: Case, x: np.ndarray, y: np.ndarray, constants: dict[str, float]) -> dict[str, Any]:
+    """The ``initial`` fields at the fluid particles: vx, vy [m/s] and, from ``pressure``, rho [kg/m^3].
+
+    The density is the case's EOS inverted at the pressure (``reference_solver.eos.density_from_pressure``),
+    particle by particle; a field the case leaves out is left to the solver (velocity zero, density its own
+    initial state).
+    """
+    out: dict[str, Any] = {}
+    for field in ("vx", "vy"):
+        text = getattr(case.initial, field)
+        if text is not None:
+            out[field] = compile_expression(text, constants, InitialFields.VARIABLES[field])(x=x, y=y)
+    if case.initial.pressure is not None:
+        from reference_solver.eos import EOS_IDS, density_from_pressure
+
+        p = compile_expression(case.initial.pressure, constants, InitialFields.VARIABLES["pressure"])(
+            x=x, y=y
+        )
+        eos_id = EOS_IDS[case.fluid.eos.kind]
+        p1, p2 = eos_parameters(case)
+        rho0, c0 = case.fluid.rho0, case.c0
+        rho = np.array([density_from_pressure(eos_id, float(pi), rho0, c0, p1, p2) for pi in p])
+        if not np.all(np.isfinite(rho) & (rho > 0.0)):
+            raise ValueError(
+                f"case {case.name}: initial.pressure has no density under the case's EOS at some particle "
+                "(a pressure below the EOS's lowest)"
+            )
+        out["rho"] = rho
+    return out
+
+
+def eos_parameters(case: Case) -> tuple[float, float]:
+    """The solver's two EOS parameters (p1, p2) of the case's EOS (``reference_solver.eos``)."""
+    eos = case.fluid.eos
+    return {
+        "tait": lambda: (eos.gamma, 0.0),
+        "linear": lambda: (0.0, 0.0),
+        "mie_gruneisen": lambda: (eos.s, eos.gamma0),
+    }[eos.kind]()
+
+
 def run_domain(case: Case, numerics: Numerics, dx: float) -> tuple[float, float, float, float]:
-    """The box a fluid particle may not leave [m]: the tanks and their walls, plus a margin of two kernel
+    """The box a fluid particle may not leave [m], which is also the period along a periodic axis.
+
+    With ``domain.box``: the box itself along a periodic axis; along the others the box widened by the wall
+    layers and two kernel supports. Without it: the tanks and their walls, plus a margin of two kernel
     supports, and open above to four tank heights (splashes at a wall may fly well above its top and fall
     back; a particle that leaves over a wall falls out through the bottom of this box)."""
-    from reference_solver.kernels import KERNEL_RADIUS
-
-    support = KERNEL_RADIUS[numerics.kernel] * numerics.h_over_dx * dx
-    margin = max(t.layers for t in case.tanks) * dx + 2.0 * support
+    support = support_radius(case, numerics, dx)
+    layers = [t.layers for t in case.tanks] + [geo.plate_layers(p, dx, support) for p in case.plates]
+    margin = max(layers, default=0) * dx + 2.0 * support
+    if case.space is not None and case.space.box is not None:
+        x0, x1, y0, y1 = case.space.box
+        mx = 0.0 if case.periodic("x") else margin
+        my = 0.0 if case.periodic("y") else margin
+        return (x0 - mx, x1 + mx, y0 - my, y1 + my)
     x0 = min(t.origin[0] for t in case.tanks) - margin
     x1 = max(t.origin[0] + t.size[0] for t in case.tanks) + margin
     y0 = min(t.origin[1] for t in case.tanks) - margin
@@ -82,11 +159,7 @@ def build_config(case: Case, numerics: Numerics, dx: float, t_end: float) -> Any
     from reference_solver import SolverConfig
 
     eos = case.fluid.eos
-    p1, p2 = {
-        "tait": lambda: (eos.gamma, 0.0),
-        "linear": lambda: (0.0, 0.0),
-        "mie_gruneisen": lambda: (eos.s, eos.gamma0),
-    }[eos.kind]()
+    p1, p2 = eos_parameters(case)
     band = numerics.health.density_band
     steady = numerics.steady_stop
     return SolverConfig(
@@ -96,7 +169,7 @@ def build_config(case: Case, numerics: Numerics, dx: float, t_end: float) -> Any
         t_end=t_end,
         output_dt=case.probes.output_dt,
         dim=case.dimension,
-        h_over_dx=numerics.h_over_dx,
+        h_over_dx=h_over_dx(case, numerics, dx),
         kernel=numerics.kernel,
         rho0=case.fluid.rho0,
         eos=eos.kind,
@@ -171,7 +244,7 @@ class ReferenceSPHAdapter:
         from reference_solver.faults import plant_fault
 
         numerics = apply_overrides(case.numerics, overrides)
-        setup = build_setup(case, dx)
+        setup = build_setup(case, dx, numerics)
         config = plant_fault(build_config(case, numerics, dx, t_end), fault)
         probes = build_probes(case)
         res = run(setup, config, probes, progress=progress)
@@ -194,7 +267,8 @@ class ReferenceSPHAdapter:
             "dt_max": res.dt_max,
             "stop_reason": res.stop_reason,
             "kernel": numerics.kernel,
-            "h_over_dx": numerics.h_over_dx,
+            "h_over_dx": config.h_over_dx,
+            "h_rule": case.convergence.h_rule_label(),
             "boundary": numerics.boundary,
             "delta_sph": f"{numerics.delta_sph.kind}({numerics.delta_sph.coefficient:g})",
             "alpha": numerics.alpha,
