@@ -27,6 +27,7 @@ import numpy as np
 import yaml
 from pydantic import Field, ValidationError
 
+from validation.case_geometry import case_constants, given_constants  # noqa: F401 - part of the interface
 from validation.case_parts import (  # noqa: F401 - the parts are part of the case module's interface
     EOS,
     Convergence,
@@ -58,7 +59,7 @@ from validation.case_parts import (  # noqa: F401 - the parts are part of the ca
     Vec2,
 )
 from validation.checks import CheckSpec, ConvergenceCheck  # noqa: F401 - ConvergenceCheck re-exported
-from validation.expressions import ExpressionError, compile_expression, resolve_constants
+from validation.expressions import ExpressionError, compile_expression
 from validation.functionals import FUNCTIONAL_KINDS, Functional, check_functionals
 from validation.kinds import REFERENCE_KINDS, Reference
 from validation.reference_data import Comparison, check_comparisons
@@ -419,20 +420,6 @@ def _check_ladder_h(case: Case, spacings: list[float]) -> list[tuple[tuple[Any, 
                 )
             )
     return problems
-
-
-def given_constants(case: Case) -> dict[str, float]:
-    """The names every case's expressions may use besides its own constants: g, rho0, nu and c0."""
-    return {"g": case.gravity, "rho0": case.fluid.rho0, "nu": case.fluid.viscosity, "c0": case.c0}
-
-
-def case_constants(case: Case) -> dict[str, float]:
-    """The case's named constants resolved to numbers, with g, rho0, nu and c0 (:func:`given_constants`).
-
-    >>> sorted(case_constants(load_case(CASES_DIR / "hydrostatic_tank.yaml")))
-    ['c0', 'g', 'nu', 'rho0']
-    """
-    return resolve_constants(case.constants, given_constants(case), variables=("x", "y", "t"))
 
 
 def _constants(case: Case) -> tuple[dict[str, float], list[tuple[tuple[Any, ...], str]]]:

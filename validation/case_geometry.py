@@ -15,12 +15,35 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from validation.expressions import compile_expression, resolve_constants
+
 if TYPE_CHECKING:
     from validation.case import Case, FluidBlock, MovingBody, Plate, Region
 
 
 class NotApplicable(Exception):  # noqa: N818 - a verdict, not an error
     """The reference (or solver) does not apply to this case or run; the message says why."""
+
+
+def given_constants(case: Case) -> dict[str, float]:
+    """The names every case's expressions may use besides its own constants: g, rho0, nu and c0."""
+    return {"g": case.gravity, "rho0": case.fluid.rho0, "nu": case.fluid.viscosity, "c0": case.c0}
+
+
+def case_constants(case: Case) -> dict[str, float]:
+    """The case's named ``constants`` resolved to numbers, with g, rho0, nu and c0 (:func:`given_constants`).
+
+    Raises :class:`validation.expressions.ExpressionError` naming the constant (the case loader reports it
+    under ``constants.<name>``).
+    """
+    return resolve_constants(case.constants, given_constants(case), variables=("x", "y", "t"))
+
+
+def case_value(case: Case, text: str | float) -> float:
+    """A number, or an expression of the case's constants (no variables), as a float."""
+    if isinstance(text, int | float):
+        return float(text)
+    return float(compile_expression(text, case_constants(case), variables=())())
 
 
 def floor(case: Case) -> float:

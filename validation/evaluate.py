@@ -47,7 +47,11 @@ def case_solvers(case: Case) -> list[str]:
 
 
 def dx_ladder(case: Case, which: str) -> list[float]:
-    """The dx values of a ladder, coarse to fine (``finest``: the case's default dx only)."""
+    """The dx values of a ladder, coarse to fine (``finest``: the case's default dx only).
+
+    Along the ladder h follows the case's ``convergence.h_rule`` (h/dx fixed, or h ~ dx^beta from the
+    default dx; :meth:`validation.case_parts.Convergence.h_over_dx_at`); each run records the h it used.
+    """
     if which == "finest":
         return [case.numerics.dx]
     values = case.convergence.nightly if which == "nightly" else case.convergence.default
@@ -135,12 +139,17 @@ def convergence_rows(case: Case, checks: list[CheckResult]) -> list[ConvergenceR
                 c for c in checks if c.check == check.name and c.solver == solver and c.case == case.name
             ]
             if len({r.dx for r in results}) >= 2:
-                rows.append(convergence_row(check, solver, results))
+                rows.append(convergence_row(check, solver, results, h_rule=case.convergence.h_rule_label()))
     return rows
 
 
-def convergence_row(check: Check, solver: str, results: list[CheckResult]) -> ConvergenceRow:
+def convergence_row(
+    check: Check, solver: str, results: list[CheckResult], *, h_rule: str = "fixed"
+) -> ConvergenceRow:
     """Fit the observed order of a check's metric over dx and compute Richardson/GCI figures.
+
+    ``h_rule`` is the ladder's h/dx rule (``fixed`` or ``growing(beta)``, the case's ``convergence.h_rule``),
+    recorded with the row: an order is a property of the ladder it was measured on.
 
     The metric is an error (it vanishes for the exact solution), so its log-log slope against dx is the
     observed order. With two or more finite, positive values the GCI of the metric itself is reported
@@ -154,6 +163,7 @@ def convergence_row(check: Check, solver: str, results: list[CheckResult]) -> Co
         metric=check.metric,
         dx=[p[0] for p in pts],
         values=[p[1] for p in pts],
+        h_rule=h_rule,
     )
     asserted = check.convergence is not None and (
         check.convergence.solvers is None or solver in check.convergence.solvers

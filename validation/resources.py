@@ -46,10 +46,12 @@ True
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Iterable
 from dataclasses import dataclass
 
+from validation import case_geometry as geo
 from validation.case import Case, FluidBlock, MovingBody, Numerics, Tank
 
 PAIR_LIST_BYTES = 40 * 4
@@ -140,13 +142,24 @@ def format_bytes(n: float) -> str:
     return f"{n:.0f} B"
 
 
+def plate_wall_count(case: Case, numerics: Numerics, dx: float) -> int:
+    """Wall particles of the case's plates at ``dx`` (``validation.case_geometry.plate_lattice``)."""
+    from validation.adapters.reference_sph import support_radius
+
+    support = support_radius(case, numerics, dx)
+    total = 0
+    for plate in case.plates:
+        columns = int(math.floor((plate.x_range[1] - plate.x_range[0]) / dx + 1e-9))
+        total += columns * geo.plate_layers(plate, dx, support)
+    return total
+
+
 def grid_cells(case: Case, numerics: Numerics, dx: float) -> int:
     """Cells of the run's neighbour grid: the adapter's run domain cut into the solver's cells."""
-    from reference_solver.kernels import KERNEL_RADIUS
     from reference_solver.neighbours import Grid
-    from validation.adapters.reference_sph import run_domain
+    from validation.adapters.reference_sph import run_domain, support_radius
 
-    radius = KERNEL_RADIUS[numerics.kernel] * numerics.h_over_dx * dx
+    radius = support_radius(case, numerics, dx)
     return Grid.with_skin(run_domain(case, numerics, dx), radius).n_cells
 
 
@@ -157,7 +170,7 @@ def estimate_run(
     numerics = numerics or case.numerics
     t_end = case.t_end if t_end is None else t_end
     n_fluid = sum(fluid_block_count(b, dx) for b in case.fluid_blocks)
-    n_wall = sum(tank_wall_count(t, dx) for t in case.tanks)
+    n_wall = sum(tank_wall_count(t, dx) for t in case.tanks) + plate_wall_count(case, numerics, dx)
     n_body = sum(body_count(b) for b in case.moving_bodies)
     n = n_fluid + n_wall + n_body
     n_cells = grid_cells(case, numerics, dx)

@@ -40,6 +40,7 @@ class ConvergenceRow:
     gci: GCIResult | None = None
     verdict: str = NOT_APPLICABLE
     note: str = ""
+    h_rule: str = "fixed"
 
 
 @dataclass

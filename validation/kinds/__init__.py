@@ -27,12 +27,15 @@ from validation.kinds.hydrostatic_pressure import HydrostaticPressure
 from validation.kinds.kinetic_energy_rest import KineticEnergyRest
 from validation.kinds.lumped_levels import LumpedLevels
 from validation.kinds.martin_moyce_front import MartinMoyceFront
+from validation.kinds.poiseuille_profile import PoiseuilleProfile
 from validation.kinds.ritter_depth import RitterDepth
 from validation.kinds.ritter_front import RitterFront
 from validation.kinds.ritter_velocity import RitterVelocity
 from validation.kinds.settling_time import SettlingTime
 from validation.kinds.surface_flatness import SurfaceFlatness
 from validation.kinds.swe_levels import SWELevels
+from validation.kinds.taylor_green_decay import TaylorGreenDecay
+from validation.kinds.taylor_green_velocity import TaylorGreenVelocity
 from validation.kinds.wall_containment import WallContainment
 
 #: Every kind, in the order the README lists them.
@@ -54,6 +57,9 @@ KINDS: tuple[type[CheckSpec], ...] = (
     EnergyBudget,
     LumpedLevels,
     EqualisationTime,
+    PoiseuilleProfile,
+    TaylorGreenVelocity,
+    TaylorGreenDecay,
 )
 
 #: A ``references:`` entry: one of the kinds, chosen by its ``reference`` field.

@@ -3,7 +3,9 @@
 A kind that reads a gauge, a probe, a region or a global quantity checks here that its case has it
 (:func:`known_names`, :func:`needs_quantity`), so a check that cannot apply is refused when the case is
 loaded. :class:`TransferRoles` and :class:`GateRoles` are the named roles of a transfer between two tanks:
-``upstream`` and ``downstream`` regions, and the ``gate`` between them.
+``upstream`` and ``downstream`` regions, and the ``gate`` between them; :class:`TaylorGreenRole` the
+amplitude and wavenumber of a periodic vortex. :func:`fluid_snapshot` gives a kind the fluid particles of
+one snapshot.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from pydantic import Field
 from validation import case_geometry as geo
 from validation.case_geometry import NotApplicable
 from validation.checks import CheckSpec, MissingData, Problem
+from validation.expressions import ExpressionError, ExpressionStr
 from validation.references.energy_budget import GateTransfer, gate_transfer_final_state
 from validation.references.two_tank import TwoTankResult, solve_two_tank
 
@@ -162,4 +165,78 @@ class GateRoles(TransferRoles):
             t_end=t_end,
             output_dt=output_dt,
             g=case.gravity,
+        )
+
+
+def needs_snapshot(case: Case, time: float, field: str = "time") -> list[Problem]:
+    """A problem unless the case writes a particle snapshot at ``time`` [s]."""
+    times = case.probes.snapshot_schedule(case.t_end)
+    if any(abs(t - time) <= 1e-9 * max(1.0, case.t_end) for t in times):
+        return []
+    return [((field,), f"the case writes no snapshot at t = {time} s: add it to probes.snapshot_times")]
+
+
+def fluid_snapshot(ctx: Any, time: float) -> dict[str, np.ndarray]:
+    """The fluid particles' x, y, vx, vy, rho (float64) of the snapshot at ``time``, and its time ``t``.
+
+    NotApplicable when the solver writes no snapshots; MissingData when none lies within one output
+    interval of ``time`` (the run stopped before it).
+    """
+    snaps = ctx.snapshots
+    if snaps is None:
+        raise NotApplicable("the solver writes no particle snapshots")
+    times = snaps["snapshot_time"].values
+    k = int(np.argmin(np.abs(times - time))) if times.size else -1
+    if k < 0 or abs(times[k] - time) > ctx.case.probes.output_dt:
+        raise MissingData(f"no snapshot at t = {time} s")
+    fluid = snaps["kind"].values == 0
+    out = {name: snaps[name].values[k, fluid].astype(np.float64) for name in ("x", "y", "vx", "vy", "rho")}
+    out["t"] = np.float64(times[k])
+    return out
+
+
+class TaylorGreenRole(CheckSpec):
+    """A doubly periodic Taylor-Green vortex: its amplitude U and wavenumber k, from the case's constants.
+
+    The case must be periodic in x and y over a box of whole periods 2 pi / k (else the field is not an
+    exact solution on it; :func:`validation.references.taylor_green.kinetic_energy` refuses it too).
+    """
+
+    amplitude: ExpressionStr = Field(
+        description="Velocity amplitude U [m/s] (a number or the case's constants)."
+    )
+    wavenumber: ExpressionStr = Field(description="Wavenumber k [1/m] (a number or the case's constants).")
+
+    def check_case(self, case: Case) -> list[Problem]:
+        problems = super().check_case(case)
+        values = {}
+        for field in ("amplitude", "wavenumber"):
+            try:
+                values[field] = geo.case_value(case, getattr(self, field))
+            except ExpressionError as exc:
+                problems.append(((field,), str(exc)))
+        if not (case.periodic("x") and case.periodic("y")):
+            problems.append((("reference",), "the Taylor-Green vortex needs a domain periodic in x and y"))
+        elif "wavenumber" in values:
+            x0, x1, y0, y1 = case.domain()
+            period = 2.0 * np.pi / values["wavenumber"]
+            for side in (x1 - x0, y1 - y0):
+                n = side / period
+                if round(n) < 1 or abs(n - round(n)) > 1e-9 * n:
+                    problems.append(
+                        (
+                            ("wavenumber",),
+                            f"the box side {side} m is not a whole number of periods {period:.6g} m",
+                        )
+                    )
+        if case.fluid.viscosity <= 0.0:
+            problems.append((("reference",), "the viscous Taylor-Green vortex needs fluid.viscosity > 0"))
+        return problems
+
+    def parameters(self, case: Case) -> tuple[float, float, float]:
+        """(U [m/s], k [1/m], nu [m^2/s])."""
+        return (
+            geo.case_value(case, self.amplitude),
+            geo.case_value(case, self.wavenumber),
+            case.fluid.viscosity,
         )

@@ -90,7 +90,7 @@ def validation_section(study: Study) -> Section:
 
 
 def convergence_records(study: Study) -> list[dict[str, Any]]:
-    """The tidy rows of ``convergence.csv`` (h/dx is held fixed along every ladder of this version)."""
+    """The tidy rows of ``convergence.csv`` (``h_over_dx_rule``: the ladder's ``convergence.h_rule``)."""
     out = []
     for row in study.convergence:
         out.append(
@@ -100,7 +100,7 @@ def convergence_records(study: Study) -> list[dict[str, Any]]:
                 "solver": row.solver,
                 "ladder": study.ladder,
                 "dx": " ".join(f"{d:g}" for d in row.dx),
-                "h_over_dx_rule": "fixed",
+                "h_over_dx_rule": row.h_rule,
                 "observed_order": row.observed_order if math.isfinite(row.observed_order) else None,
                 "expected_order": row.expected_order,
                 "order_tolerance": row.order_tolerance,
