@@ -176,6 +176,7 @@ def build_config(case: Case, numerics: Numerics, dx: float, t_end: float) -> Any
         eos_p1=p1,
         eos_p2=p2,
         gravity=(0.0, -case.gravity),
+        body_force=case.body_force,
         alpha=numerics.alpha,
         beta=numerics.beta,
         viscosity=case.fluid.viscosity,
