@@ -160,7 +160,8 @@ def grid_cells(case: Case, numerics: Numerics, dx: float) -> int:
     from validation.adapters.reference_sph import run_domain, support_radius
 
     radius = support_radius(case, numerics, dx)
-    return Grid.with_skin(run_domain(case, numerics, dx), radius).n_cells
+    periodic = (case.periodic("x"), case.periodic("y"))
+    return Grid.with_skin(run_domain(case, numerics, dx), radius, periodic).n_cells
 
 
 def estimate_run(

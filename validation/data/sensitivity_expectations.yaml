@@ -25,3 +25,15 @@ hydrostatic_tank:
   gate_lag: The tank has no moving body, so a lag of the bodies' motion changes nothing.
 dam_break:
   gate_lag: The dam break has no moving body, so a lag of the bodies' motion changes nothing.
+poiseuille:
+  gravity_plus5: >-
+    The channel has no gravity (g = 0; the flow is driven by the case's body force, which the gravity faults
+    do not scale), and 1.05 x 0 is 0.
+  gravity_minus5: >-
+    The channel has no gravity (g = 0; the flow is driven by the case's body force, which the gravity faults
+    do not scale), and 0.95 x 0 is 0.
+  alpha_x5: >-
+    The case runs with alpha = 0 so that the profile measures the laminar viscous operator alone
+    (Morris, Fox & Zhu 1997, eq. 8); 5 x 0 is 0.
+  delta_sph_off: The case runs without density diffusion (delta_sph none), so switching it off changes nothing.
+  gate_lag: The channel has no moving body, so a lag of the bodies' motion changes nothing.

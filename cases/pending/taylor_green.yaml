@@ -1,0 +1,85 @@
+# The doubly periodic viscous Taylor-Green vortex: an exact solution of the incompressible Navier-Stokes
+# equations (Taylor & Green 1937), the standard SPH test of viscous and pressure operators in the bulk
+# without walls or a free surface (Adami, Hu & Adams 2013; Negi & Ramachandran 2021, arXiv:2107.11859).
+# Code verification (issue 13; docs/code_verification.md, section 3).
+# PENDING (not in cases/, so neither validate nor the smoke tier runs it): with alpha = 0 the solver's errors do
+# not converge on it (decay-rate error 3.5 -> 3.6 -> 3.6 at h/dx = 1.3, 0.43 -> 0.89 at h/dx = 2), so no order
+# can be asserted yet; see docs/code_verification.md, "Measured".
+name: taylor_green
+description: >-
+  A unit box periodic in x and y holding one period of the Taylor-Green vortex, U = 1 m/s, k = 2 pi / L,
+  nu = 0.008 m^2/s (Re = U L / nu = 125), no gravity, started from the exact velocity and pressure and run
+  to 0.5 s. The particle velocity must follow the exact decaying field and the kinetic energy must decay
+  at 4 nu k^2, at an asserted order in dx.
+dimension: 2
+gravity: 0.0
+t_end: 0.5
+constants:
+  L: 1.0
+  U: 1.0
+  k: "2*pi/L"
+fluid:
+  rho0: 1000.0
+  viscosity: 0.008
+  eos: {kind: tait, gamma: 7.0}
+  sound_speed:
+    factor: 10.0
+    velocity_scale: 1.0
+    velocity_scale_note: "U, the vortex's peak speed: Ma = 0.1, a pressure floor of order Ma^2 = 1 %"
+domain:
+  box: [0.0, 1.0, 0.0, 1.0]
+  periodic: [x, y]
+initial:
+  vx: "-U*cos(k*x)*sin(k*y)"
+  vy: "U*sin(k*x)*cos(k*y)"
+  pressure: "-rho0*U**2/4*(cos(2*k*x) + cos(2*k*y))"
+geometry:
+  - {kind: fluid_block, name: fluid, origin: [0.0, 0.0], size: [1.0, 1.0]}
+probes:
+  output_dt: 0.01
+  global_quantities: [kinetic_energy, mass]
+  snapshot_times: [0.0, 0.25, 0.5]
+numerics:
+  dx: 0.0125
+  h_over_dx: 1.3
+  kernel: wendland_c2
+  integrator: symplectic
+  cfl: 0.25
+  alpha: 0.0
+  delta_sph: {kind: none}
+  boundary: adami
+  kernel_correction: none
+  health:
+    density_band: 0.1
+references:
+  - name: velocity_field
+    requirement: >-
+      The particle velocity follows the exact viscous Taylor-Green field at t = 0.5 s (relative L2 over the
+      fluid particles, volume-weighted).
+    reference: taylor_green_velocity
+    metric: relative_l2
+    amplitude: U
+    wavenumber: k
+    time: 0.5
+    tolerance: 0.05
+    tolerance_source: >-
+      A judgement, not yet met: the Mach floor Ma^2 = 1 % and the kernel smoothing error (k h)^2 = 1 % at
+      dx = 0.0125, h/dx = 1.3, with a factor 2.5 of margin; the solver measures 61 % (docs/code_verification.md).
+  - name: decay_rate
+    requirement: >-
+      The kinetic energy decays at the viscous rate 4 nu k^2 (relative error of the rate fitted to log KE
+      over [0.05, 0.5] s, after the acoustic start-up).
+    reference: taylor_green_decay
+    metric: relative_error
+    amplitude: U
+    wavenumber: k
+    time_window: [0.05, 0.5]
+    tolerance: 0.05
+    tolerance_source: >-
+      A judgement, not yet met: the decay rate carries the relative error of the viscous operator, which the
+      smoothing error (k h)^2 = 1 % at dx = 0.0125 bounds, with a factor 5 of margin for the Mach floor; the
+      solver measures 364 % (docs/code_verification.md).
+convergence:
+  default: [0.05, 0.025, 0.0125]
+  nightly: [0.05, 0.025, 0.0125, 0.00625]
+  h_rule: fixed

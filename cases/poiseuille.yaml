@@ -1,0 +1,89 @@
+# Plane Poiseuille flow started from rest between two no-slip plates, periodic along the channel and driven
+# by a body force: Morris, Fox & Zhu (1997), J. Comput. Phys. 136, 214-226, section 5.1, with its series
+# solution for the start-up. Code verification (issue 13; docs/code_verification.md, section 2).
+name: poiseuille
+description: >-
+  Water at rest between plates L = 0.1 m apart, periodic over 0.1 m along x, nu = 4e-4 m^2/s, driven by a
+  body force F = 3.2e-3 m/s^2 along x without gravity (steady centreline speed F L^2 / (8 nu) = 0.01 m/s,
+  Re = 2.5), run to half a viscous time 0.5 L^2 / nu = 12.5 s. The x-velocity profile must follow
+  Morris et al.'s start-up series at t = 0.1 L^2 / nu and near steady, at an asserted order in dx.
+dimension: 2
+gravity: 0.0
+body_force: [3.2e-3, 0.0]
+t_end: 12.5
+fluid:
+  rho0: 1000.0
+  viscosity: 4.0e-4
+  eos: {kind: tait, gamma: 7.0}
+  sound_speed:
+    factor: 10.0
+    velocity_scale: 0.01
+    velocity_scale_note: "F L^2 / (8 nu), the steady centreline speed"
+domain:
+  box: [0.0, 0.1, 0.0, 0.1]
+  periodic: [x]
+geometry:
+  - {kind: plate, name: lower, y: 0.0, x_range: [0.0, 0.1], side: below}
+  - {kind: plate, name: upper, y: 0.1, x_range: [0.0, 0.1], side: above}
+  - {kind: fluid_block, name: fluid, origin: [0.0, 0.0], size: [0.1, 0.1]}
+probes:
+  output_dt: 0.125
+  global_quantities: [kinetic_energy, mass]
+  snapshot_times: [0.0, 2.5, 12.5]
+numerics:
+  dx: 0.0025
+  h_over_dx: 2.6
+  kernel: wendland_c2
+  integrator: symplectic
+  cfl: 0.25
+  alpha: 0.0
+  delta_sph: {kind: none}
+  boundary: adami
+  wall_slip: no_slip
+  kernel_correction: none
+# The order asserted, 1 in dx, is 2 beta for h ~ dx^beta, beta = 0.5: the h^2 smoothing error of the kernel
+# (docs/code_verification.md, section 1.2). Measured on the default ladder: 1.06 (start-up), 0.97 (steady).
+references:
+  - name: startup_profile
+    requirement: >-
+      During the start-up, at t = 0.1 L^2 / nu = 2.5 s (slowest mode at e^(-pi^2 / 10) = 0.37 of its start),
+      the particle x-velocity follows Morris et al.'s series (relative L2 over the fluid particles).
+    reference: poiseuille_profile
+    metric: relative_l2
+    lower: lower
+    upper: upper
+    time: 2.5
+    tolerance: 0.015
+    tolerance_source: >-
+      Resolution: the error measured at the coarsest rung (3.0 % at dx = L/10, h/dx = 1.3) carried to the
+      finest by the asserted order 1 (two halvings: / 4, 0.75 %), with a factor 2 of margin for the rung-to-
+      rung scatter of the order (0.86 to 1.26 measured); measured 0.69 % at dx = L/40 (docs/code_verification.md).
+    convergence:
+      expected_order: 1.0
+      tolerance: 0.3
+      solvers: [reference_sph]
+  - name: steady_profile
+    requirement: >-
+      Near steady, at t = 0.5 L^2 / nu = 12.5 s (slowest mode at 0.7 % of the centreline speed), the
+      particle x-velocity follows the series (relative L2).
+    reference: poiseuille_profile
+    metric: relative_l2
+    lower: lower
+    upper: upper
+    time: 12.5
+    tolerance: 0.03
+    tolerance_source: >-
+      Resolution: the error measured at the coarsest rung (5.6 % at dx = L/10, h/dx = 1.3) carried to the
+      finest by the asserted order 1 (/ 4, 1.4 %), with a factor 2 of margin for the rung-to-rung scatter of
+      the order (0.68 to 1.27 measured); measured 1.46 % at dx = L/40 (docs/code_verification.md).
+    convergence:
+      expected_order: 1.0
+      tolerance: 0.3
+      solvers: [reference_sph]
+convergence:
+  default: [0.01, 0.005, 0.0025]
+  nightly: [0.01, 0.005, 0.0025, 0.00125]
+  # h ~ dx^0.5 (Quinlan, Basa & Lastiwka 2006): h/dx = 1.3, 1.84, 2.6 (3.68 nightly). At fixed h/dx = 1.3 the
+  # error flattens at the particle-discretisation floor (3.0, 1.9, 1.7 % start-up; order 0.43 and falling);
+  # with h ~ dx^0.5 the kernel smoothing error ~ h^2 ~ dx^(2 beta) = dx sets order 1 (docs/code_verification.md).
+  h_rule: {growing: 0.5}
