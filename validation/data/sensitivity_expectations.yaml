@@ -108,3 +108,16 @@ gate_transfer:
     levels move by their rate times 0.02 s, under a centimetre, below a particle spacing (2 cm) and the
     run-to-run spread of 2 cm that dt x 1.5 also shows (measured: tank A's level within 1.8 cm of the
     control's, peak KE +0.2 %, the jet velocity against the shallow-water model 0.091 against 0.095).
+
+poiseuille:
+  gravity_plus5: >-
+    The channel has no gravity (g = 0; the flow is driven by the case's body force, which the gravity faults
+    do not scale), and 1.05 x 0 is 0.
+  gravity_minus5: >-
+    The channel has no gravity (g = 0; the flow is driven by the case's body force, which the gravity faults
+    do not scale), and 0.95 x 0 is 0.
+  alpha_x5: >-
+    The case runs with alpha = 0 so that the profile measures the laminar viscous operator alone
+    (Morris, Fox & Zhu 1997, eq. 8); 5 x 0 is 0.
+  delta_sph_off: The case runs without density diffusion (delta_sph none), so switching it off changes nothing.
+  gate_lag: The channel has no moving body, so a lag of the bodies' motion changes nothing.

@@ -27,6 +27,7 @@ from validation.kinds.hydrostatic_pressure import HydrostaticPressure
 from validation.kinds.kinetic_energy_rest import KineticEnergyRest
 from validation.kinds.lumped_levels import LumpedLevels
 from validation.kinds.martin_moyce_front import MartinMoyceFront
+from validation.kinds.poiseuille_profile import PoiseuilleProfile
 from validation.kinds.released_energy import ReleasedEnergy
 from validation.kinds.ritter_depth import RitterDepth
 from validation.kinds.ritter_front import RitterFront
@@ -35,6 +36,8 @@ from validation.kinds.settling_time import SettlingTime
 from validation.kinds.surface_flatness import SurfaceFlatness
 from validation.kinds.swe_levels import SWELevels
 from validation.kinds.swe_velocity import SWEVelocity
+from validation.kinds.taylor_green_decay import TaylorGreenDecay
+from validation.kinds.taylor_green_velocity import TaylorGreenVelocity
 from validation.kinds.wall_containment import WallContainment
 
 #: Every kind, in the order the README lists them.
@@ -58,6 +61,9 @@ KINDS: tuple[type[CheckSpec], ...] = (
     ReleasedEnergy,
     LumpedLevels,
     EqualisationTime,
+    PoiseuilleProfile,
+    TaylorGreenVelocity,
+    TaylorGreenDecay,
 )
 
 #: A ``references:`` entry: one of the kinds, chosen by its ``reference`` field.
