@@ -205,9 +205,11 @@ functionals:
     region: tank_a
     direction: outflow
     smoothing: 0.1
-# The gate is 3 cm thick: at dx = 0.04 m (kernel support 0.104 m) the plate is too thin for the wall condition
-# and fluid leaks through it (the run stops on the crossing check at t = 0.08 s), so the ladders start at the
-# source's 2 cm. The default ladder is that one resolution (dx = 0.01 m costs about 8 times as much).
+# The gate is 3 cm thick, thinner than the kernel support at every rung (0.104 m at dx = 0.04 m): the solver's
+# thin-body wall condition (reference_solver/thin_bodies.py) gives each face its own wall state and stops the
+# fluid of the two faces interacting through the plate, so the ladder starts at dx = 0.04 m (with the old
+# two-sided wall state the run stopped on the crossing check at t = 0.08 s). dx = 0.01 m costs about 8 times
+# the 2 cm run, so it is nightly only.
 convergence:
-  default: [0.02]
-  nightly: [0.02, 0.01]
+  default: [0.04, 0.02]
+  nightly: [0.04, 0.02, 0.01]

@@ -176,6 +176,9 @@ class Faults(NamedTuple):
     """Factor on the stable time step [-]."""
     motion_lag: float = 0.0
     """Delay of the moving bodies' prescribed motion [s]."""
+    two_sided_bodies: bool = False
+    """Adami walls: moving bodies without the thin-body condition (``reference_solver.thin_bodies``), each
+    body particle's state averaged over the fluid of both faces and fluid interacting through the body."""
 
 
 @dataclass

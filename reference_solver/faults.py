@@ -69,6 +69,12 @@ _FAULTS = (
     ),
     Fault("dt_x1.5", "time step 1.5 x the stable one", _switch(dt_factor=1.5)),
     Fault(
+        "two_sided_bodies",
+        "thin bodies' Adami wall state averaged over the fluid of both faces, and fluid interacting through "
+        "the body (the wall condition before reference_solver.thin_bodies)",
+        _switch(two_sided_bodies=True),
+    ),
+    Fault(
         "gate_lag",
         "moving bodies follow their prescribed motion one output interval late",
         lambda c: replace(c, faults=c.faults._replace(motion_lag=c.output_dt)),

@@ -66,6 +66,7 @@ from .motion import body_state
 from .neighbours import Grid
 from .options import BOUNDARY_DYNAMIC
 from .scheme import SchemeParams, SortBuffers, evaluate_rates
+from .thin_bodies import FaceStates, segment_hits_box, set_body_lines
 
 
 class StepControls(NamedTuple):
@@ -136,43 +137,6 @@ def set_body_kinematics(fields: np.ndarray, tags: np.ndarray, state: np.ndarray)
         fields[F_AUX_VY, i] = state[b, 3]
         fields[F_AX, i] = state[b, 4]
         fields[F_AY, i] = state[b, 5]
-
-
-@njit(cache=True, inline="always")
-def segment_hits_box(
-    x0: float, y0: float, x1: float, y1: float, bx0: float, bx1: float, by0: float, by1: float
-) -> bool:
-    """Whether the segment (x0, y0)-(x1, y1) meets the closed box [bx0, bx1] x [by0, by1] (Liang-Barsky).
-
-    Liang & Barsky (1984), ACM Trans. Graph. 3, 1: clip the segment's parameter interval [0, 1] against the
-    four slabs; it meets the box when the interval stays non-empty. A degenerate box (a line, e.g. a gate one
-    particle thick) is handled the same way.
-    """
-    t_lo = 0.0
-    t_hi = 1.0
-    dx = x1 - x0
-    dy = y1 - y0
-    for k in range(4):
-        if k == 0:
-            p, q = -dx, x0 - bx0
-        elif k == 1:
-            p, q = dx, bx1 - x0
-        elif k == 2:
-            p, q = -dy, y0 - by0
-        else:
-            p, q = dy, by1 - y0
-        if p == 0.0:
-            if q < 0.0:
-                return False
-        else:
-            ratio = q / p
-            if p < 0.0:
-                t_lo = max(t_lo, ratio)
-            else:
-                t_hi = min(t_hi, ratio)
-            if t_lo > t_hi:
-                return False
-    return True
 
 
 @njit(cache=True, parallel=True)
@@ -331,13 +295,15 @@ def advance(
     step: int,
     dt_log: np.ndarray,
     crossed: np.ndarray,
+    faces: FaceStates,
 ) -> tuple[int, float, int, int, int, int, float]:
     """Advance from t towards t_target, one evaluation of the rates per step.
 
     The rates in ``fields`` must be those of the current state on entry (the runner evaluates them once at
     t = 0); they are again on return. ``controls`` says how to step and when to give up; ``motion`` is
     (table, n_rows, window, box0) of the moving bodies (``reference_solver.motion.pack_tables``; box0 (n, 4)
-    the boxes at zero displacement).
+    the boxes at zero displacement); ``faces`` the thin-body work arrays (``reference_solver.thin_bodies``),
+    whose body lines are updated at every step.
 
     Returns
     -------
@@ -375,14 +341,15 @@ def advance(
         if n_bodies > 0:
             body_state(table, n_rows, window, t + dt - controls.motion_lag, state)
             body_boxes(box0, state, boxes)
+            set_body_lines(boxes, state, faces.lines)
             set_body_kinematics(fields, tags, state)
             if count_body_crossings(fields, kind, boxes, dt, verlet, crossed) > 0:
                 particle, body = first_crossing(crossed, tags[T_ID])
                 return STATUS_CROSSED, t + dt, step + 1, n_logged, particle, body, dt
         if verlet:
-            evaluate_rates(fields, tags, grid, buffers, prm, F_VX, F_RHO)
+            evaluate_rates(fields, tags, grid, buffers, prm, F_VX, F_RHO, faces)
         else:
-            evaluate_rates(fields, tags, grid, buffers, prm, F_AUX_VX, F_AUX_RHO)
+            evaluate_rates(fields, tags, grid, buffers, prm, F_AUX_VX, F_AUX_RHO, faces)
             final_kick(fields, kind, dt, dynamic, prm.rho0)
         v_max, a_max = max_speed_and_acceleration(fields, kind)
         t = t_target if last else t + dt

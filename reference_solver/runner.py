@@ -34,15 +34,17 @@ from .integrators import (
     STATUS_NOT_FINITE,
     StepControls,
     advance,
+    body_boxes,
     set_body_kinematics,
 )
 from .layout import F_P, F_P_RHO2, F_RHO, F_VX, F_VY, F_X, F_Y, T_ID, T_KIND
 from .motion import body_state, pack_tables
 from .neighbours import CELL_SKIN, Grid
 from .numba_cache import source_digest
-from .options import INTEGRATOR_VERLET, option_id
+from .options import BOUNDARY_ADAMI, INTEGRATOR_VERLET, option_id
 from .probes import ProbeSampler
 from .scheme import SchemeParams, equation_of_state, evaluate_rates, make_sort_buffers
+from .thin_bodies import body_thickness, make_face_states, set_body_lines
 
 DT_LOG_CHUNK = 4096
 """Step sizes recorded per call of the compiled step loop (the loop returns when the log is full)."""
@@ -119,6 +121,9 @@ class _System:
             n, self.grid, 0.5 * CELL_SKIN * radius, numba.get_num_threads(), radius
         )
         self.crossed = np.empty(n, dtype=np.int64)
+        thin = option_id("boundary", config.boundary) == BOUNDARY_ADAMI and not config.faults.two_sided_bodies
+        thickness = [body_thickness(b.x, b.y, b.spacing) for b in setup.bodies] if thin else []
+        self.faces = make_face_states(n, thickness)
         self.prm = SchemeParams(
             kernel_id=option_id("kernel", config.kernel),
             h=config.h,
@@ -165,6 +170,7 @@ class _System:
             step,
             dt_log,
             self.crossed,
+            self.faces,
         )
 
 
@@ -197,18 +203,23 @@ def _output_times(config: SolverConfig) -> np.ndarray:
 def _rates_at_start(system: _System) -> None:
     """Place the bodies at t = 0 and evaluate the rates of the initial state."""
     advance_bodies_to(system, 0.0)
-    evaluate_rates(system.fields, system.tags, system.grid, system.buffers, system.prm, F_VX, F_RHO)
+    evaluate_rates(
+        system.fields, system.tags, system.grid, system.buffers, system.prm, F_VX, F_RHO, system.faces
+    )
 
 
 def advance_bodies_to(system: _System, t: float) -> None:
     """Put the body particles on their paths at time t (positions, velocities, accelerations), late by the
-    planted ``motion_lag`` (0 in the correct solver)."""
+    planted ``motion_lag`` (0 in the correct solver), and their core lines into the thin-body arrays."""
     if not system.body_names:
         return
-    table, n_rows, window, _ = system.motion
+    table, n_rows, window, box0 = system.motion
     state = np.zeros((table.shape[0], 6))
     body_state(table, n_rows, window, float(t) - system.controls.motion_lag, state)
     set_body_kinematics(system.fields, system.tags, state)
+    boxes = np.zeros_like(box0)
+    body_boxes(box0, state, boxes)
+    set_body_lines(boxes, state, system.faces.lines)
 
 
 def _warm_up(config: SolverConfig) -> float:

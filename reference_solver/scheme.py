@@ -10,6 +10,9 @@ One evaluation, as the integrators call it, is
 3. wall state: for ``"adami"`` walls, ``adami_wall_state`` extrapolates pressure, density and a no-slip
    velocity from the fluid onto every wall and body particle (Adami, Hu & Adams 2012); for ``"dynamic"``
    walls (Crespo, Gomez-Gesteira & Dalrymple 2007) the wall particles keep their own, integrated density;
+   with Adami walls, moving bodies then get one state per face (``thin_body_states``; the thin-body
+   condition of ``reference_solver.thin_bodies``, which also cuts fluid pairs across a body and continues a
+   thin body's lattice behind each face, ``virtual_layers``);
 4. ``compute_rates``: ONE pass over the pairs that sums, each pair once for both of its particles (the
    functions of ``reference_solver.equations``, in ``pair_rates``), the continuity equation, the symmetric
    pressure force, Monaghan's artificial viscosity, the optional laminar viscosity of Morris et al. and the
@@ -63,7 +66,9 @@ from .layout import (
     FLUID,
     N_FIELDS,
     N_TAGS,
+    T_BODY,
     T_KIND,
+    WALL,
 )
 from .neighbours import (
     Grid,
@@ -76,6 +81,14 @@ from .neighbours import (
     max_drift2,
 )
 from .options import BOUNDARY_ADAMI, BOUNDARY_DYNAMIC, DELTA_FOURTAKAS, DELTA_NONE
+from .thin_bodies import (
+    LINE_AX,
+    LINE_AY,
+    FaceStates,
+    crossed_body,
+    layer_shift,
+    line_offset,
+)
 
 
 class SchemeParams(NamedTuple):
@@ -339,6 +352,127 @@ def adami_wall_state(
             wvy[w] = vy[w]
 
 
+@njit(cache=True, inline="always")
+def extrapolated_state(
+    sum_w: float,
+    sum_pw: float,
+    sum_rx: float,
+    sum_ry: float,
+    sum_vx: float,
+    sum_vy: float,
+    vwx: float,
+    vwy: float,
+    awx: float,
+    awy: float,
+    prm: SchemeParams,
+) -> tuple[float, float, float, float, float]:
+    """(p_w, rho_w, p_w / rho_w^2, ghost vx, ghost vy) of a dummy wall particle from its fluid sums, as in
+    ``adami_wall_state``: eq. 27 clipped at zero, the inverse EOS, the no-slip ghost velocity 2 v_w - <v_f>
+    (Adami, Hu & Adams 2012); p_w = 0, rho_w = rho0 and its own velocity v_w when no fluid is near."""
+    if sum_w <= 0.0:
+        return 0.0, prm.rho0, 0.0, vwx, vwy
+    sum_rx *= prm.wall_hydrostatic
+    sum_ry *= prm.wall_hydrostatic
+    pw = max(adami_wall_pressure(sum_pw, sum_rx, sum_ry, sum_w, prm.gx, prm.gy, awx, awy), 0.0)
+    rho_w = density_from_pressure(prm.eos_id, pw, prm.rho0, prm.c0, prm.eos_p1, prm.eos_p2)
+    return pw, rho_w, pw / (rho_w * rho_w), 2.0 * vwx - sum_vx / sum_w, 2.0 * vwy - sum_vy / sum_w
+
+
+@njit(cache=True, parallel=True)
+def thin_body_states(
+    x: np.ndarray,
+    y: np.ndarray,
+    vx: np.ndarray,
+    vy: np.ndarray,
+    rho: np.ndarray,
+    p: np.ndarray,
+    p_rho2: np.ndarray,
+    wvx: np.ndarray,
+    wvy: np.ndarray,
+    kind: np.ndarray,
+    body: np.ndarray,
+    cell_start: np.ndarray,
+    grid: Grid,
+    prm: SchemeParams,
+    lines: np.ndarray,
+    rho_b: np.ndarray,
+    p_rho2_b: np.ndarray,
+    wvx_b: np.ndarray,
+    wvy_b: np.ndarray,
+) -> None:
+    """Stage 3b (Adami walls, moving bodies): the per-face states of ``reference_solver.thin_bodies``.
+
+    A body particle w of body b gets two Adami states (eq. 27, ``extrapolated_state``), each from the fluid
+    on one side of b's core line only: the negative side's into the ordinary rows (``p``, ``rho``,
+    ``p_rho2``, ``wvx``, ``wvy``, replacing ``adami_wall_state``'s two-sided average), the positive side's
+    into ``rho_b`` ... ``wvy_b``, the arrays of ``FaceStates`` (passed one by one: numba's parallel loops
+    lose writes into arrays held by a named tuple).
+    """
+    h = prm.h
+    r2_max = (kernel_radius(prm.kernel_id) * h) ** 2
+    for a in prange(x.size):
+        if kind[a] == FLUID or kind[a] == WALL:
+            continue
+        xa = x[a]
+        ya = y[a]
+        b = body[a]
+        n_w = 0.0  # sums over the fluid on the negative side
+        n_p = 0.0
+        n_rx = 0.0
+        n_ry = 0.0
+        n_vx = 0.0
+        n_vy = 0.0
+        q_w = 0.0  # sums over the fluid on the positive side
+        q_p = 0.0
+        q_rx = 0.0
+        q_ry = 0.0
+        q_vx = 0.0
+        q_vy = 0.0
+        cx, cy = cell_coords(xa, ya, grid.x_min, grid.y_min, grid.inv_cell, grid.ncx, grid.ncy)
+        for col in range(max(cx - 1, 0), min(cx + 1, grid.ncx - 1) + 1):
+            begin, end = column_slice(cell_start, col, cy, grid.ncy)
+            for f in range(begin, end):
+                if kind[f] != FLUID:
+                    continue
+                rx = xa - x[f]
+                ry = ya - y[f]
+                r2 = rx * rx + ry * ry
+                if r2 >= r2_max:
+                    continue
+                wwf = kernel_w(prm.kernel_id, math.sqrt(r2), h, prm.dim)
+                if line_offset(lines, b, x[f], y[f]) >= 0.0:
+                    q_w += wwf
+                    q_p += p[f] * wwf
+                    q_rx += rho[f] * rx * wwf
+                    q_ry += rho[f] * ry * wwf
+                    q_vx += vx[f] * wwf
+                    q_vy += vy[f] * wwf
+                else:
+                    n_w += wwf
+                    n_p += p[f] * wwf
+                    n_rx += rho[f] * rx * wwf
+                    n_ry += rho[f] * ry * wwf
+                    n_vx += vx[f] * wwf
+                    n_vy += vy[f] * wwf
+        awx = lines[b, LINE_AX]
+        awy = lines[b, LINE_AY]
+        pw, rw, prw, gvx, gvy = extrapolated_state(
+            n_w, n_p, n_rx, n_ry, n_vx, n_vy, vx[a], vy[a], awx, awy, prm
+        )
+        p[a] = pw
+        rho[a] = rw
+        p_rho2[a] = prw
+        wvx[a] = gvx
+        wvy[a] = gvy
+        pw, rw, prw, gvx, gvy = extrapolated_state(
+            q_w, q_p, q_rx, q_ry, q_vx, q_vy, vx[a], vy[a], awx, awy, prm
+        )
+        rho_b[a] = rw
+        p_rho2_b[a] = prw
+        wvx_b[a] = gvx
+        wvy_b[a] = gvy
+
+
 @njit(cache=True, parallel=True)
 def dynamic_wall_state(
     vx: np.ndarray, vy: np.ndarray, wvx: np.ndarray, wvy: np.ndarray, kind: np.ndarray
@@ -424,6 +558,50 @@ def pair_rates(
     return drho_a, drho_b, ax_a, ay_a, ax_b, ay_b
 
 
+@njit(cache=True, error_model="numpy")
+def virtual_layers(
+    f: int,
+    w: int,
+    x: np.ndarray,
+    y: np.ndarray,
+    vx: np.ndarray,
+    vy: np.ndarray,
+    rho: np.ndarray,
+    p_rho2: np.ndarray,
+    mass: np.ndarray,
+    rho_w: float,
+    p_rho2_w: float,
+    ux_w: float,
+    uy_w: float,
+    sx: float,
+    sy: float,
+    prm: SchemeParams,
+) -> tuple[float, float, float]:
+    """Rates of the fluid particle f from the copies of body particle w shifted by k (sx, sy), k = 1, 2, ...,
+    within the support (``reference_solver.thin_bodies``): each a wall particle with w's mass, velocity and
+    face state (``rho_w``, ``p_rho2_w``, viscous velocity difference ``ux_w``, ``uy_w``). Returns
+    (d rho_f, dv_f (x, y))."""
+    r2_max = (kernel_radius(prm.kernel_id) * prm.h) ** 2
+    drho_f = 0.0
+    ax_f = 0.0
+    ay_f = 0.0
+    reach = math.sqrt(r2_max) / math.sqrt(sx * sx + sy * sy) + 1.0
+    for k in range(1, int(reach) + 2):
+        rx = x[f] - (x[w] + k * sx)
+        ry = y[f] - (y[w] + k * sy)
+        r2 = rx * rx + ry * ry
+        if r2 >= r2_max:
+            continue
+        d_a, _, ax_a, ay_a, _, _ = pair_rates(
+            rx, ry, r2, vx[f] - vx[w], vy[f] - vy[w], ux_w, uy_w, rho[f], rho_w, p_rho2[f], p_rho2_w,
+            mass[f], mass[w], False, prm,
+        )  # fmt: skip
+        drho_f += d_a
+        ax_f += ax_a
+        ay_f += ay_a
+    return drho_f, ax_f, ay_f
+
+
 @njit(cache=True, inline="always", error_model="numpy")
 def pairs_in_range(
     i: int,
@@ -445,13 +623,21 @@ def pairs_in_range(
     ax: np.ndarray,
     ay: np.ndarray,
     drho: np.ndarray,
+    body: np.ndarray,
+    faces: FaceStates,
 ) -> tuple[float, float, float]:
     """Every pair (i, j) within the support, j in [begin, end) or, when ``listed``, j in pair_j[begin:end]:
-    adds j's share to the arrays and returns i's (d rho_i, dv_i (x, y)), which the caller adds once."""
+    adds j's share to the arrays and returns i's (d rho_i, dv_i (x, y)), which the caller adds once.
+
+    With thin bodies (``faces.lines`` has rows, ``reference_solver.thin_bodies``) a fluid particle meets a
+    body particle in the state of its own side of the body, and the copies of it behind the body
+    (``virtual_layers``); a fluid pair across a body does not interact."""
     h = prm.h
     r2_max = (kernel_radius(prm.kernel_id) * h) ** 2
     r2_min = 1e-12 * h * h
     dynamic = prm.boundary_id == BOUNDARY_DYNAMIC
+    lines = faces.lines
+    thin = lines.shape[0] > 0
     xi = x[i]
     yi = y[i]
     fluid_i = kind[i] == FLUID
@@ -467,14 +653,33 @@ def pairs_in_range(
             continue
         fluid_j = kind[j] == FLUID
         if fluid_i:
+            rho_j = rho[j]
+            p_rho2_j = p_rho2[j]
             if fluid_j:
+                if thin and crossed_body(lines, xi, yi, x[j], y[j]) >= 0:
+                    continue
                 ux = vx[i] - vx[j]
                 uy = vy[i] - vy[j]
             else:
-                ux = vx[i] - wvx[j]
-                uy = vy[i] - wvy[j]
+                if thin and kind[j] != WALL and line_offset(lines, body[j], xi, yi) >= 0.0:
+                    rho_j = faces.rho[j]
+                    p_rho2_j = faces.p_rho2[j]
+                    ux = vx[i] - faces.wvx[j]
+                    uy = vy[i] - faces.wvy[j]
+                else:
+                    ux = vx[i] - wvx[j]
+                    uy = vy[i] - wvy[j]
+                if thin and kind[j] != WALL:
+                    sx, sy = layer_shift(lines, body[j], xi, yi)
+                    if sx != 0.0 or sy != 0.0:
+                        d, dvx, dvy = virtual_layers(
+                            i, j, x, y, vx, vy, rho, p_rho2, mass, rho_j, p_rho2_j, ux, uy, sx, sy, prm
+                        )
+                        drho_i += d
+                        ax_i += dvx
+                        ay_i += dvy
             d_a, d_b, ax_a, ay_a, ax_b, ay_b = pair_rates(
-                rx, ry, r2, vx[i] - vx[j], vy[i] - vy[j], ux, uy, rho[i], rho[j], p_rho2[i], p_rho2[j],
+                rx, ry, r2, vx[i] - vx[j], vy[i] - vy[j], ux, uy, rho[i], rho_j, p_rho2[i], p_rho2_j,
                 mass[i], mass[j], fluid_j, prm,
             )  # fmt: skip
             drho_i += d_a
@@ -487,9 +692,27 @@ def pairs_in_range(
             elif dynamic:
                 drho[j] += d_b
         elif fluid_j:  # i a wall or body particle: the fluid particle j is side a, r_ji = -r_ij
+            rho_w = rho[i]
+            p_rho2_w = p_rho2[i]
+            ux = vx[j] - wvx[i]
+            uy = vy[j] - wvy[i]
+            if thin and kind[i] != WALL:
+                if line_offset(lines, body[i], x[j], y[j]) >= 0.0:
+                    rho_w = faces.rho[i]
+                    p_rho2_w = faces.p_rho2[i]
+                    ux = vx[j] - faces.wvx[i]
+                    uy = vy[j] - faces.wvy[i]
+                sx, sy = layer_shift(lines, body[i], x[j], y[j])
+                if sx != 0.0 or sy != 0.0:
+                    d, dvx, dvy = virtual_layers(
+                        j, i, x, y, vx, vy, rho, p_rho2, mass, rho_w, p_rho2_w, ux, uy, sx, sy, prm
+                    )
+                    ax[j] += dvx
+                    ay[j] += dvy
+                    drho[j] += d
             d_a, d_b, ax_a, ay_a, ax_b, ay_b = pair_rates(
-                -rx, -ry, r2, vx[j] - vx[i], vy[j] - vy[i], vx[j] - wvx[i], vy[j] - wvy[i], rho[j], rho[i],
-                p_rho2[j], p_rho2[i], mass[j], mass[i], False, prm,
+                -rx, -ry, r2, vx[j] - vx[i], vy[j] - vy[i], ux, uy, rho[j], rho_w, p_rho2[j], p_rho2_w,
+                mass[j], mass[i], False, prm,
             )  # fmt: skip
             ax[j] += ax_a
             ay[j] += ay_a
@@ -524,6 +747,8 @@ def compute_rates(
     ax: np.ndarray,
     ay: np.ndarray,
     drho: np.ndarray,
+    body: np.ndarray,
+    faces: FaceStates,
 ) -> None:
     """Stage 4: acceleration and density rate of every particle, in one pass over the pairs.
 
@@ -565,7 +790,7 @@ def compute_rates(
                     base = i * PAIRS_PER_PARTICLE
                     d_i, ax_i, ay_i = pairs_in_range(
                         i, base, base + n_pairs[i], True, pair_j, x, y, vx, vy, rho, p_rho2, mass, wvx, wvy,
-                        kind, prm, ax, ay, drho,
+                        kind, prm, ax, ay, drho, body, faces,
                     )  # fmt: skip
                 else:
                     cx, cy = cell_coords(
@@ -575,13 +800,13 @@ def compute_rates(
                     end = cell_start[cx * ncy + min(cy + 1, ncy - 1) + 1]
                     d_i, ax_i, ay_i = pairs_in_range(
                         i, i + 1, end, False, pair_j, x, y, vx, vy, rho, p_rho2, mass, wvx, wvy, kind, prm,
-                        ax, ay, drho,
+                        ax, ay, drho, body, faces,
                     )  # fmt: skip
                     if cx + 1 < ncx:
                         begin, end = column_slice(cell_start, cx + 1, cy, ncy)
                         d, dvx, dvy = pairs_in_range(
                             i, begin, end, False, pair_j, x, y, vx, vy, rho, p_rho2, mass, wvx, wvy, kind,
-                            prm, ax, ay, drho,
+                            prm, ax, ay, drho, body, faces,
                         )  # fmt: skip
                         d_i += d
                         ax_i += dvx
@@ -605,13 +830,15 @@ def evaluate_rates(
     prm: SchemeParams,
     v_row: int,
     rho_row: int,
+    faces: FaceStates,
 ) -> None:
     """One full evaluation (stages 1-4) at the positions ``F_X``, ``F_Y``.
 
     ``v_row`` and ``rho_row`` name the rows holding the velocity (x row; y is the next row) and density at
     which the rates are evaluated: the integrator's predicted values (``F_AUX_VX``, ``F_AUX_RHO``) or the
     current ones (``F_VX``, ``F_RHO``). For walls those rows hold the prescribed velocity, and for Adami
-    walls the density row receives the extrapolated wall density.
+    walls the density row receives the extrapolated wall density. ``faces`` holds the thin-body condition's
+    body lines and per-face states (``reference_solver.thin_bodies``; no lines: off).
     """
     sort_particles(fields, tags, grid, buffers)
     kind = tags[T_KIND]
@@ -634,6 +861,28 @@ def evaluate_rates(
             grid,
             prm,
         )
+        if faces.lines.shape[0] > 0:
+            thin_body_states(
+                fields[F_X],
+                fields[F_Y],
+                fields[v_row],
+                fields[v_row + 1],
+                fields[rho_row],
+                fields[F_P],
+                fields[F_P_RHO2],
+                fields[F_WVX],
+                fields[F_WVY],
+                kind,
+                tags[T_BODY],
+                buffers.cell_start,
+                grid,
+                prm,
+                faces.lines,
+                faces.rho,
+                faces.p_rho2,
+                faces.wvx,
+                faces.wvy,
+            )
     else:
         dynamic_wall_state(fields[v_row], fields[v_row + 1], fields[F_WVX], fields[F_WVY], kind)
     compute_rates(
@@ -660,4 +909,6 @@ def evaluate_rates(
         fields[F_AX],
         fields[F_AY],
         fields[F_DRHO],
+        tags[T_BODY],
+        faces,
     )

@@ -50,7 +50,12 @@ def _gate_case(case_text, old: str, new: str) -> str:
             "overlaps a wall",
         ),
         ("  dx: 0.02\n", "  dx: 0.3\n", "numerics.dx", "particles across"),
-        ("nightly: [0.02, 0.01]", "nightly: [0.02, 0.03]", "convergence.nightly", "ratio must be 2"),
+        (
+            "nightly: [0.04, 0.02, 0.01]",
+            "nightly: [0.04, 0.02, 0.03]",
+            "convergence.nightly",
+            "ratio must be 2",
+        ),
         ("kernel: cubic_spline", "kernel: gaussian", "numerics.kernel", "Input should be"),
         ("eos: {kind: tait, gamma: 7.0}", "eos: {kind: stiffened}", "fluid.eos", "does not match"),
         ("reference: final_level", "reference: oracle", "references[0]", "does not match any"),

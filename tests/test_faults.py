@@ -22,9 +22,12 @@ T_END = 0.06
 
 
 def _setup():
-    """A collapsing column beside a gate that rises from t = 0: every planted defect has something to act on
-    (gravity, walls, a moving body, density diffusion, pressure gradients)."""
-    fx, fy = fluid_block((0.0, 0.0), (0.2, 0.32), DX)
+    """A collapsing column beside a gate that rises from t = 0, with water on both of its faces: every planted
+    defect has something to act on (gravity, walls, a moving body and its two faces, density diffusion,
+    pressure gradients)."""
+    blocks = [fluid_block((0.0, 0.0), (0.2, 0.32), DX), fluid_block((0.4, 0.0), (0.2, 0.2), DX)]
+    blocks.append(fluid_block((0.64, 0.0), (0.16, 0.08), DX))
+    fx, fy = (np.concatenate(parts) for parts in zip(*blocks, strict=True))
     wx, wy, _, _ = tank_walls((0.0, 0.0), (0.8, 0.5), DX, 3)
     bx, by = rectangle_body((0.6, 0.04), (0.04, 0.3), DX)
     gate = MovingBody("gate", bx, by, [0.0, T_END], [0.0, 0.0], [0.0, 0.03], DX)

@@ -115,7 +115,7 @@ def test_pair_loop_equals_the_gather_formula(boundary, threads):
     for listed in (True, False):  # the second evaluation reuses the first's sort, and reads the cells
         if not listed:
             system.buffers.n_stripes[2] = 0  # as when a pair list overflowed
-        evaluate_rates(f, system.tags, system.grid, system.buffers, system.prm, F_VX, F_RHO)
+        evaluate_rates(f, system.tags, system.grid, system.buffers, system.prm, F_VX, F_RHO, system.faces)
         assert system.buffers.n_stripes[2] == int(listed)
         ax, ay, drho = gather_rates(f, system.tags[T_KIND], cfg, system.prm)
         scale = np.max(np.abs(ax))

@@ -12,6 +12,7 @@ LAYERS = [
     {"kernels", "eos", "motion"},
     {"options", "equations", "kernel_verification"},
     {"config", "neighbours"},
+    {"thin_bodies"},
     {"scheme", "faults"},
     {"integrators", "probes", "health", "initial_state"},
     {"runner"},

@@ -23,5 +23,21 @@ hydrostatic_tank:
     Marrone 2012), and the Fourtakas et al. (2019) form vanishes on the hydrostatic state; water that
     starts at rest in hydrostatic equilibrium has little noise to remove within 2 s.
   gate_lag: The tank has no moving body, so a lag of the bodies' motion changes nothing.
+  two_sided_bodies: The tank has no moving body, so the thin-body wall condition is never used.
 dam_break:
   gate_lag: The dam break has no moving body, so a lag of the bodies' motion changes nothing.
+  two_sided_bodies: The dam break has no moving body, so the thin-body wall condition is never used.
+closed_gate:
+  viscosity_1e-3: >-
+    Still water on both sides of a closed gate: the viscous term acts on velocity differences between
+    neighbours, and a fluid at rest has none (Morris, Fox & Zhu 1997).
+  viscosity_1e-2: >-
+    Still water on both sides of a closed gate: the viscous term acts on velocity differences between
+    neighbours, and a fluid at rest has none (Morris, Fox & Zhu 1997).
+  alpha_x5: >-
+    Still water: the artificial viscosity acts only on approaching pairs (v_ij . r_ij < 0; Monaghan 1992),
+    which a fluid at rest does not have.
+  delta_sph_off: >-
+    Water that starts at rest in hydrostatic equilibrium has little density noise for the diffusion to remove
+    within 3 s, and the Fourtakas et al. (2019) form vanishes on the hydrostatic state.
+  gate_lag: The closed gate does not move, so a lag of its motion changes nothing.

@@ -19,12 +19,14 @@ from pydantic import Field
 from validation.checks import CheckSpec
 from validation.kinds.energy_budget import EnergyBudget
 from validation.kinds.equalisation_time import EqualisationTime
+from validation.kinds.face_pressure import FacePressure
 from validation.kinds.final_kinetic_energy import FinalKineticEnergy
 from validation.kinds.final_level import FinalLevel
 from validation.kinds.fluid_volume import FluidVolume
 from validation.kinds.hydrostatic_bottom_pressure import HydrostaticBottomPressure
 from validation.kinds.hydrostatic_pressure import HydrostaticPressure
 from validation.kinds.kinetic_energy_rest import KineticEnergyRest
+from validation.kinds.levels_kept import LevelsKept
 from validation.kinds.lumped_levels import LumpedLevels
 from validation.kinds.martin_moyce_front import MartinMoyceFront
 from validation.kinds.ritter_depth import RitterDepth
@@ -54,6 +56,8 @@ KINDS: tuple[type[CheckSpec], ...] = (
     EnergyBudget,
     LumpedLevels,
     EqualisationTime,
+    FacePressure,
+    LevelsKept,
 )
 
 #: A ``references:`` entry: one of the kinds, chosen by its ``reference`` field.

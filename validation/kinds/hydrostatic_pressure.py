@@ -33,16 +33,18 @@ class PressureProbes(WindowedSpec):
     def probe_names(self) -> list[str]:
         """The point probes the check reads."""
 
-    def expected_pressure(self, case: Case, y: np.ndarray) -> np.ndarray:
-        """Hydrostatic pressure [Pa] at heights ``y`` [m] in the case's still water: the exact balance of a
-        Tait fluid (``tait_hydrostatic_pressure``) when the case's EOS is Tait, else rho0 g (H - y)."""
+    def expected_pressure(self, case: Case, y: np.ndarray, depth: float | None = None) -> np.ndarray:
+        """Hydrostatic pressure [Pa] at heights ``y`` [m] in the case's still water of depth ``depth`` [m]
+        (default: the case's H): the exact balance of a Tait fluid (``tait_hydrostatic_pressure``) when the
+        case's EOS is Tait, else rho0 g (H - y)."""
         eos = case.fluid.eos
         height = np.asarray(y, dtype=float) - geo.floor(case)
+        depth = geo.water_depth(case) if depth is None else depth
         if eos.kind == "tait":
             return tait_hydrostatic_pressure(
-                height, geo.water_depth(case), case.c0, eos.gamma, rho0=case.fluid.rho0, g=case.gravity
+                height, depth, case.c0, eos.gamma, rho0=case.fluid.rho0, g=case.gravity
             )
-        return hydrostatic_pressure(height, depth=geo.water_depth(case), rho=case.fluid.rho0, g=case.gravity)
+        return hydrostatic_pressure(height, depth=depth, rho=case.fluid.rho0, g=case.gravity)
 
     def window_mean_pressure(self, ctx: CheckContext) -> tuple[np.ndarray, np.ndarray]:
         """Window-mean pressure at the probes (wet samples only), and the probes' y."""
