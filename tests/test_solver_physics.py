@@ -124,10 +124,13 @@ def test_gate_follows_its_table_and_no_fluid_crosses(boundary):
         snap.y[1][body] - gate.y, np.interp(0.6, gate.motion_t, gate.motion_dy), atol=1e-12
     )
     np.testing.assert_allclose(snap.vy[1][body], 0.1 / 0.8, atol=1e-12)
-    # the water stays on its side: same count left and right of the gate as at t = 0
+    # the water stays on its side: no particle is on the other side of the gate's mid-plane than at t = 0,
+    # except in the opening that the lift frees under the gate (0.46 <= x <= 0.52, y < 0.1 m), which both
+    # sides fill
     fluid = snap.kind == FLUID
-    left0 = np.count_nonzero(setup.fluid.x < 0.49)
-    assert np.count_nonzero(snap.x[-1][fluid] < 0.49) == left0
+    x, y = snap.x[-1][fluid], snap.y[-1][fluid]
+    under = (x >= 0.46) & (x <= 0.52) & (y < 0.1)
+    assert np.count_nonzero(((x < 0.49) != (setup.fluid.x < 0.49)) & ~under) == 0
 
 
 def test_motion_derivatives_are_consistent():
