@@ -20,11 +20,11 @@ The wall condition here, the scheme's "thin-body" condition (``scheme.thin_body_
 * Adami's walls are at least R thick, so that the wall particles fill the part of a fluid particle's support
   behind the wall. Behind a plate thinner than R the support would be empty (the other face's fluid no longer
   counts, and above its level there is only air), and a truncated support under pressure pulls the fluid
-  into the plate with a force ~ p / (rho h), as at a free surface: at dx = 0.04 m fluid then crossed the
-  closed gate within 0.08 s. A fluid particle beside a face (its projection on the core line inside the
-  body's extent) therefore also meets copies of each body particle shifted away from it along the normal by
-  k times the body's thickness (k = 1, 2, ... while within R), with the face state of the particle copied:
-  the body's own lattice continued into a wall R thick, seen from that face only.
+  into the plate with a force ~ p / (rho h), as at a free surface. A fluid particle beside a face (its
+  projection on the core line inside the body's extent) therefore also meets copies of each body particle
+  shifted away from it along the normal by k times the body's thickness (k = 1, 2, ... while within R),
+  with the face state of the particle copied: the body's own lattice continued into a wall R thick, seen
+  from that face only.
 
 Fixed ghost particles (Marrone et al. 2011, Comput. Methods Appl. Mech. Eng. 200, 1526) would give the same
 per-face separation, mirroring each face's fluid state onto a lattice of ghost nodes inside the body; but a
