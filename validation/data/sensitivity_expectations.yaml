@@ -35,8 +35,10 @@ hydrostatic_tank:
     (reference_solver/integrators.py), and with nothing moving there is no motion for it to be an error
     of; 1.5 x the step (Courant number 0.375 in h on the case's 0.25) is still a stable step here: the
     run neither blows up nor stops (measured: every metric within 0.08 of its tolerance of the control's).
+  two_sided_bodies: The tank has no moving body, so the thin-body wall condition is never used.
 dam_break:
   gate_lag: The dam break has no moving body, so a lag of the bodies' motion changes nothing.
+  two_sided_bodies: The dam break has no moving body, so the thin-body wall condition is never used.
   gravity_minus5: >-
     Gravity x 0.95 slows the collapse by sqrt(0.95): velocities -2.5 % and times +2.6 % (measured: the
     front passes x = 5 m at 0.865 s against 0.843 s; the bed velocity against the shallow-water model
@@ -121,3 +123,18 @@ poiseuille:
     (Morris, Fox & Zhu 1997, eq. 8); 5 x 0 is 0.
   delta_sph_off: The case runs without density diffusion (delta_sph none), so switching it off changes nothing.
   gate_lag: The channel has no moving body, so a lag of the bodies' motion changes nothing.
+  two_sided_bodies: The channel has no moving body, so the thin-body wall condition is never used.
+closed_gate:
+  viscosity_1e-3: >-
+    Still water on both sides of a closed gate: the viscous term acts on velocity differences between
+    neighbours, and a fluid at rest has none (Morris, Fox & Zhu 1997).
+  viscosity_1e-2: >-
+    Still water on both sides of a closed gate: the viscous term acts on velocity differences between
+    neighbours, and a fluid at rest has none (Morris, Fox & Zhu 1997).
+  alpha_x5: >-
+    Still water: the artificial viscosity acts only on approaching pairs (v_ij . r_ij < 0; Monaghan 1992),
+    which a fluid at rest does not have.
+  delta_sph_off: >-
+    Water that starts at rest in hydrostatic equilibrium has little density noise for the diffusion to remove
+    within 3 s, and the Fourtakas et al. (2019) form vanishes on the hydrostatic state.
+  gate_lag: The closed gate does not move, so a lag of its motion changes nothing.
