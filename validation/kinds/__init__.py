@@ -17,6 +17,7 @@ from typing import Annotated, Union
 from pydantic import Field
 
 from validation.checks import CheckSpec
+from validation.kinds.elliptical_drop_axes import EllipticalDropAxes
 from validation.kinds.energy_budget import EnergyBudget
 from validation.kinds.equalisation_time import EqualisationTime
 from validation.kinds.final_kinetic_energy import FinalKineticEnergy
@@ -31,6 +32,8 @@ from validation.kinds.ritter_depth import RitterDepth
 from validation.kinds.ritter_front import RitterFront
 from validation.kinds.ritter_velocity import RitterVelocity
 from validation.kinds.settling_time import SettlingTime
+from validation.kinds.standing_wave_decay import StandingWaveDecay
+from validation.kinds.standing_wave_frequency import StandingWaveFrequency
 from validation.kinds.surface_flatness import SurfaceFlatness
 from validation.kinds.swe_levels import SWELevels
 from validation.kinds.wall_containment import WallContainment
@@ -54,6 +57,9 @@ KINDS: tuple[type[CheckSpec], ...] = (
     EnergyBudget,
     LumpedLevels,
     EqualisationTime,
+    StandingWaveFrequency,
+    StandingWaveDecay,
+    EllipticalDropAxes,
 )
 
 #: A ``references:`` entry: one of the kinds, chosen by its ``reference`` field.

@@ -320,3 +320,69 @@ def fit_damped_cosine(t: ArrayLike, eta: ArrayLike, min_periods: float = 2.0) ->
         omega_std=float(std[2]),
         decay_rate_std=float(std[1]),
     )
+
+
+def viscous_mode(
+    n: int, length: float, depth: float, nu: float, g: float = G, deep_tolerance: float = 0.01
+) -> tuple[float, float]:
+    """Frequency and amplitude decay rate of a standing wave from Lamb's exact linear relation.
+
+    Lamb (1932), section 349: a deep-water mode e^{s t} cos(k x) of the linearised Navier-Stokes equations
+    with a stress-free surface satisfies
+
+        (s + 2 nu k^2)^2 + g k = 4 nu^2 k^3 m,    m = (k^2 + s / nu)^(1/2),  Re m > 0,
+
+    whose root s = -gamma + i omega gives the decay rate gamma and the frequency omega without the
+    first-order truncation of :func:`amplitude_decay_rate`. Expanding for eps = nu k^2 / omega_0 << 1,
+    gamma = 2 nu k^2 (1 - (eps / 2)^(1/2) + ...): the first-order rate 2 nu k^2 is too high by about
+    (eps / 2)^(1/2), 11 % at eps = 0.025, the free-surface boundary layer's share (Lamb's remark that
+    the formula needs nu k^2 / omega small). The relation is for deep water; as for
+    :func:`amplitude_decay_rate`, a depth with 1 - tanh(k H) > ``deep_tolerance`` is refused, and the
+    root is then scaled to the finite-depth inviscid frequency sqrt(g k tanh kH) by solving the relation
+    with g tanh(k H) in place of g (the bottom's share of the flow, e^{-2 k H}, is within the tolerance).
+
+    Parameters
+    ----------
+    n, length, depth, nu, g, deep_tolerance
+        As for :func:`amplitude_decay_rate`; ``nu`` > 0.
+
+    Returns
+    -------
+    tuple of float
+        (omega, gamma): angular frequency [rad/s] and amplitude decay rate [1/s].
+
+    Examples
+    --------
+    Small nu recovers Lamb's first-order rate; at eps = nu k^2 / omega = 0.025 the exact rate is 11 %
+    lower, as the expansion says (1 - (0.0125)^(1/2) = 0.888).
+
+    >>> omega, gamma = viscous_mode(2, 1.0, 1.0, 1e-6)
+    >>> round(gamma / amplitude_decay_rate(2, 1.0, 1.0, 1e-6), 3)
+    0.998
+    >>> round(omega / angular_frequency(2, 1.0, 1.0), 6)
+    1.0
+    >>> omega, gamma = viscous_mode(2, 1.0, 0.5, 5e-3)
+    >>> round(gamma / amplitude_decay_rate(2, 1.0, 0.5, 5e-3), 3)
+    0.886
+    """
+    if not nu > 0.0:
+        raise ValueError(f"viscosity nu must be > 0, got {nu}")
+    first_order = amplitude_decay_rate(n, length, depth, nu, deep_tolerance)
+    k = wavenumber(n, length)
+    gk = g * math.tanh(k * depth) * k
+
+    def residual(s: complex) -> complex:
+        m = np.sqrt(k * k + s / nu)
+        return (s + 2.0 * nu * k * k) ** 2 + gk - 4.0 * nu**2 * k**3 * m
+
+    s = complex(-first_order, math.sqrt(gk))
+    for _ in range(100):
+        step = 1e-7 * abs(s)
+        derivative = (residual(s + step) - residual(s - step)) / (2.0 * step)
+        delta = residual(s) / derivative
+        s -= delta
+        if abs(delta) < 1e-13 * abs(s):
+            break
+    else:
+        raise ValueError("Lamb's viscous dispersion relation did not converge (nu k^2 / omega too large?)")
+    return float(s.imag), float(-s.real)

@@ -1,0 +1,147 @@
+"""``elliptical_drop_axes``: the semi-axes of a stretching drop against Monaghan's (1994) ODE.
+
+A circle of radius R with no gravity and the initial velocity u = -A0 x, v = A0 y stays an ellipse whose
+semi-axes a (along x) and b (along y) follow the ODEs of J. J. Monaghan (1994), J. Comput. Phys. 110,
+399-406, integrated by :func:`validation.references.elliptical_drop.evolve`.
+
+The semi-axes are measured from the fluid particles' **second moments** about their centroid,
+a = 2 (sum V_i (x_i - x_c)^2 / sum V_i)^(1/2) and b likewise in y (:func:`semi_axes`), because a uniformly
+filled ellipse has <x^2> = a^2 / 4. The extreme particle would be the other choice; it sits about dx / 2
+inside the free surface (particles carry a volume dx^2 around their centre), a bias of O(dx) built into
+the measurement, which would set the observed order to 1 whatever the solver did. The second moment is a
+quadrature of the drop's own area integral with the particles' volumes V_i = m_i / rho_i, whose error on a
+lattice-filled circle is far below dx / R (measured at t = 0 in tests/test_kinds_code_verification.py).
+
+Metric: the largest relative error |a_SPH / a - 1|, |b_SPH / b - 1| over the stated snapshot times.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike
+from pydantic import Field, field_validator
+
+from validation.case_geometry import NotApplicable
+from validation.checks import CheckContext, CheckSpec, MissingData, Outcome, Problem
+from validation.references.elliptical_drop import evolve
+
+if TYPE_CHECKING:
+    from validation.case import Case
+
+_TIME_TOL = 1e-9
+
+
+def semi_axes(x: ArrayLike, y: ArrayLike, volume: ArrayLike | None = None) -> tuple[float, float]:
+    """Semi-axes (a, b) [m] of an axis-aligned ellipse from the second moments of the particles filling it.
+
+    a = 2 sqrt(sum V_i (x_i - x_c)^2 / sum V_i), b likewise in y, with (x_c, y_c) the volume-weighted
+    centroid: for a uniformly filled ellipse x^2/a^2 + y^2/b^2 <= 1, <x^2> = a^2 / 4 and <y^2> = b^2 / 4.
+
+    Parameters
+    ----------
+    x, y : array_like
+        Particle positions [m], shape (N,).
+    volume : array_like, optional
+        Particle volumes m_i / rho_i [m^2]; equal volumes when omitted.
+
+    Returns
+    -------
+    tuple of float
+        (a, b) [m].
+
+    Examples
+    --------
+    A lattice of spacing 0.01 filling the ellipse with a = 0.5, b = 2 (shifted off the origin) gives
+    its semi-axes to 1e-4.
+
+    >>> g = np.arange(-2.0, 2.0, 0.01) + 0.005
+    >>> X, Y = np.meshgrid(g, g)
+    >>> inside = (X / 0.5) ** 2 + (Y / 2.0) ** 2 < 1.0
+    >>> a, b = semi_axes(X[inside] + 3.0, Y[inside])
+    >>> abs(a / 0.5 - 1) < 1e-4, abs(b / 2.0 - 1) < 1e-4
+    (True, True)
+    """
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    if x.ndim != 1 or x.shape != y.shape or x.size < 3:
+        raise ValueError("x and y must be 1-D arrays of the same length, at least 3 particles")
+    w = np.ones_like(x) if volume is None else np.broadcast_to(np.asarray(volume, dtype=float), x.shape)
+    if not np.all(np.isfinite(w) & (w > 0.0)):
+        raise ValueError("particle volumes must be finite and positive")
+    if not (np.all(np.isfinite(x)) and np.all(np.isfinite(y))):
+        return float("nan"), float("nan")
+    total = np.sum(w)
+    xc, yc = np.sum(w * x) / total, np.sum(w * y) / total
+    a = 2.0 * np.sqrt(np.sum(w * (x - xc) ** 2) / total)
+    b = 2.0 * np.sqrt(np.sum(w * (y - yc) ** 2) / total)
+    return float(a), float(b)
+
+
+class EllipticalDropAxes(CheckSpec):
+    """Largest relative error of the drop's semi-axes (second moments) at the stated snapshot times."""
+
+    reference: Literal["elliptical_drop_axes"]
+    metric: Literal["max_relative_error"] = "max_relative_error"
+    strain_rate: float = Field(gt=0.0, description="Initial strain rate A0 of u = -A0 x, v = A0 y [1/s].")
+    radius: float = Field(gt=0.0, description="Initial radius R of the drop [m].")
+    times: list[float] = Field(
+        min_length=1,
+        description="Snapshot times at which the semi-axes are compared [s] (in probes.snapshot_times).",
+    )
+
+    SUMMARY = "semi-axes of the elliptical drop (particle second moments) against Monaghan 1994's ODE"
+    NOT_APPLICABLE_WHEN = ("the solver writes no particle snapshots (a mesh solver)",)
+
+    @field_validator("times")
+    @classmethod
+    def _positive_times(cls, v: list[float]) -> list[float]:
+        if any(t <= 0.0 for t in v) or sorted(v) != v:
+            raise ValueError("times must be positive and increasing")
+        return v
+
+    def check_case(self, case: Case) -> list[Problem]:
+        problems = super().check_case(case)
+        have = case.probes.snapshot_times
+        for m, t in enumerate(self.times):
+            if not any(abs(t - s) <= _TIME_TOL * max(1.0, t) for s in have):
+                problems.append((("times", m), f"{t} s is not one of probes.snapshot_times"))
+            if t > case.t_end:
+                problems.append((("times", m), f"{t} s is after t_end"))
+        return problems
+
+    def reference_axes(self) -> tuple[np.ndarray, np.ndarray]:
+        """Monaghan's a(t), b(t) [m] at :attr:`times`."""
+        history = evolve(self.times, self.strain_rate, self.radius)
+        return history.a, history.b
+
+    def evaluate(self, ctx: CheckContext) -> Outcome:
+        snaps = ctx.snapshots
+        if snaps is None:
+            raise NotApplicable("the solver writes no particle snapshots")
+        fluid = snaps["kind"].values == 0
+        snap_t = snaps["snapshot_time"].values
+        a_ref, b_ref = self.reference_axes()
+        errors, parts = [], []
+        for t, a0, b0 in zip(self.times, a_ref, b_ref, strict=True):
+            k = np.flatnonzero(np.abs(snap_t - t) <= _TIME_TOL * max(1.0, t))
+            if k.size == 0:
+                raise MissingData(f"no snapshot at t = {t} s (the run stopped before it?)")
+            row = int(k[0])
+            x = snaps["x"].values[row, fluid].astype(np.float64)  # snapshots may store float32
+            y = snaps["y"].values[row, fluid].astype(np.float64)
+            # equal masses (rho0 dx^2 per fluid particle), so V_i is proportional to 1 / rho_i
+            volume = 1.0 / snaps["rho"].values[row, fluid].astype(np.float64)
+            a, b = semi_axes(x, y, volume)
+            ea, eb = a / a0 - 1.0, b / b0 - 1.0
+            errors += [ea, eb]
+            parts.append(f"t = {t:.4g} s: a {a:.5g} m ({ea:+.2%}), b {b:.5g} m ({eb:+.2%})")
+        if not np.all(np.isfinite(errors)):
+            raise MissingData("a particle position is not finite")
+        worst = int(np.argmax(np.abs(errors)))
+        return (
+            float(abs(errors[worst])),
+            "; ".join(parts) + f" (Monaghan: a {a_ref[-1]:.5g} m, b {b_ref[-1]:.5g} m at the last time)",
+            {"semi_axis_a_error": float(errors[-2]), "semi_axis_b_error": float(errors[-1])},
+        )
