@@ -156,14 +156,17 @@ def test_second_moments_measure_the_lattice_circle_far_better_than_the_extreme_p
         assert 1.0 - extreme > 0.3 * dx  # the extreme particle sits inside the surface by O(dx)
 
 
-def _drop_snapshots(times, a_factor: float = 1.0, dx: float = 0.05):
-    """The lattice circle mapped by the exact strain x -> x a/R, y -> y b/R at each time."""
+def _drop_snapshots(times, a_factor: float = 1.0, dx: float = 0.05, rho_centre: float = 1000.0):
+    """The lattice circle mapped by the exact strain x -> x a/R, y -> y b/R at each time; each particle
+    keeps its density, rho_centre at the centre falling to 1000 at the rim (an incompressible drop
+    started with masses rho_i(0) dx^2)."""
     x0, y0 = _lattice_circle(dx)
     h = evolve(times, 100.0, 1.0)
     xs = np.array([x0 * a * a_factor for a in h.a])
     ys = np.array([y0 * b for b in h.b])
     shape = xs.shape
-    fields = {"x": xs, "y": ys, "vx": np.zeros(shape), "vy": np.zeros(shape), "rho": np.full(shape, 1000.0)}
+    rho = np.broadcast_to(1000.0 + (rho_centre - 1000.0) * (1.0 - x0**2 - y0**2), shape)
+    fields = {"x": xs, "y": ys, "vx": np.zeros(shape), "vy": np.zeros(shape), "rho": rho}
     fields["p"] = np.zeros(shape)
     return build_snapshots(times=np.asarray(times), fields=fields, kind=np.zeros(x0.size, dtype=np.int8))
 
@@ -195,6 +198,20 @@ def test_elliptical_drop_axes_pass_the_exact_ellipse_and_catch_a_wide_one():
     late = _drop_spec([0.002, 0.006])
     res = evaluate(CheckContext(case, "reference_sph", 0.05, ds, snapshots=_drop_snapshots(times)), late)
     assert res.verdict == ERROR and "no snapshot" in res.detail
+
+
+def test_elliptical_drop_axes_weigh_particles_by_their_volume_from_the_masses_at_t0():
+    times = [0.0, 0.004]
+    case = _wave_case()
+    ds = build_results(time=np.array([0.0, 0.004]), series={}, attrs={"stop_reason": "t_end"})
+    snaps = _drop_snapshots(times, rho_centre=1300.0)
+    spec = _drop_spec([0.004])
+    res = evaluate(CheckContext(case, "reference_sph", 0.05, ds, snapshots=snaps), spec)
+    assert res.verdict == PASS and res.value < 5e-3, res
+    # without the t = 0 snapshot the masses are taken as equal and the dense centre is underweighted
+    later = snaps.isel(snapshot=[1])
+    biased = evaluate(CheckContext(case, "reference_sph", 0.05, ds, snapshots=later), spec)
+    assert biased.value > 0.01, biased
 
 
 def test_elliptical_drop_axes_refuse_times_that_are_not_snapshots():

@@ -4,20 +4,25 @@ A circle of radius R with no gravity and the initial velocity u = -A0 x, v = A0 
 semi-axes a (along x) and b (along y) follow the ODEs of J. J. Monaghan (1994), J. Comput. Phys. 110,
 399-406, integrated by :func:`validation.references.elliptical_drop.evolve`.
 
-The semi-axes are measured from the fluid particles' **second moments** about their centroid,
-a = 2 (sum V_i (x_i - x_c)^2 / sum V_i)^(1/2) and b likewise in y (:func:`semi_axes`), because a uniformly
-filled ellipse has <x^2> = a^2 / 4. The extreme particle would be the other choice; it sits about dx / 2
-inside the free surface (particles carry a volume dx^2 around their centre), a bias of O(dx) built into
-the measurement, which would set the observed order to 1 whatever the solver did. The second moment is a
-quadrature of the drop's own area integral with the particles' volumes V_i = m_i / rho_i, whose error on a
-lattice-filled circle is far below dx / R (measured at t = 0 in tests/test_kinds_code_verification.py).
+The semi-axes are measured from the fluid particles' **second moments** about the drop's centre
+(x_c, y_c), a = 2 (sum V_i (x_i - x_c)^2 / sum V_i)^(1/2) and b likewise in y (:func:`semi_axes`),
+because a uniformly filled ellipse has <x^2> = a^2 / 4; so does each half of it cut along an axis, so a
+case may run the upper half on a free-slip plate at y = y_c (the exact symmetry plane of the flow,
+v = 0 and no shear there) and measure it about the same centre. The extreme particle would be the
+other choice; it sits about dx / 2 inside the free surface (each particle carries a volume dx^2 around
+its centre), a bias of O(dx) built into the measurement, which would set the observed order to 1
+whatever the solver did. The second moment is a quadrature of the drop's own area integral with the
+particles' volumes V_i = m_i / rho_i, whose error on a lattice-filled ellipse is about (dx / a)^2
+(measured in the doctest of :func:`semi_axes` and in tests/test_kinds_code_verification.py). The masses
+are m_i = rho_i(0) dx^2, the solver's for a case with an initial pressure field, read from the snapshot
+at t = 0 (equal masses when the case stores none).
 
 Metric: the largest relative error |a_SPH / a - 1|, |b_SPH / b - 1| over the stated snapshot times.
 """
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -33,11 +38,14 @@ if TYPE_CHECKING:
 _TIME_TOL = 1e-9
 
 
-def semi_axes(x: ArrayLike, y: ArrayLike, volume: ArrayLike | None = None) -> tuple[float, float]:
+def semi_axes(
+    x: ArrayLike, y: ArrayLike, volume: ArrayLike | None = None, centre: tuple[float, float] = (0.0, 0.0)
+) -> tuple[float, float]:
     """Semi-axes (a, b) [m] of an axis-aligned ellipse from the second moments of the particles filling it.
 
-    a = 2 sqrt(sum V_i (x_i - x_c)^2 / sum V_i), b likewise in y, with (x_c, y_c) the volume-weighted
-    centroid: for a uniformly filled ellipse x^2/a^2 + y^2/b^2 <= 1, <x^2> = a^2 / 4 and <y^2> = b^2 / 4.
+    a = 2 sqrt(sum V_i (x_i - x_c)^2 / sum V_i), b likewise in y, about the ellipse's centre (x_c, y_c):
+    for a uniformly filled ellipse (x/a)^2 + (y/b)^2 <= 1, <x^2> = a^2 / 4 and <y^2> = b^2 / 4, and the
+    same holds for either half of it cut along an axis through the centre.
 
     Parameters
     ----------
@@ -45,6 +53,8 @@ def semi_axes(x: ArrayLike, y: ArrayLike, volume: ArrayLike | None = None) -> tu
         Particle positions [m], shape (N,).
     volume : array_like, optional
         Particle volumes m_i / rho_i [m^2]; equal volumes when omitted.
+    centre : tuple of float
+        (x_c, y_c) [m], the centre of the ellipse.
 
     Returns
     -------
@@ -53,14 +63,18 @@ def semi_axes(x: ArrayLike, y: ArrayLike, volume: ArrayLike | None = None) -> tu
 
     Examples
     --------
-    A lattice of spacing 0.01 filling the ellipse with a = 0.5, b = 2 (shifted off the origin) gives
-    its semi-axes to 1e-4.
+    A lattice of spacing 0.01 filling the ellipse with a = 0.5, b = 2 centred at (3, 0) gives its
+    semi-axes to 5e-4, about (dx / a)^2, and so does its upper half.
 
     >>> g = np.arange(-2.0, 2.0, 0.01) + 0.005
     >>> X, Y = np.meshgrid(g, g)
     >>> inside = (X / 0.5) ** 2 + (Y / 2.0) ** 2 < 1.0
-    >>> a, b = semi_axes(X[inside] + 3.0, Y[inside])
-    >>> abs(a / 0.5 - 1) < 1e-4, abs(b / 2.0 - 1) < 1e-4
+    >>> a, b = semi_axes(X[inside] + 3.0, Y[inside], centre=(3.0, 0.0))
+    >>> abs(a / 0.5 - 1) < 5e-4, abs(b / 2.0 - 1) < 5e-4
+    (True, True)
+    >>> upper = inside & (Y > 0.0)
+    >>> a, b = semi_axes(X[upper], Y[upper])
+    >>> abs(a / 0.5 - 1) < 5e-4, abs(b / 2.0 - 1) < 5e-4
     (True, True)
     """
     x = np.asarray(x, dtype=float)
@@ -73,10 +87,19 @@ def semi_axes(x: ArrayLike, y: ArrayLike, volume: ArrayLike | None = None) -> tu
     if not (np.all(np.isfinite(x)) and np.all(np.isfinite(y))):
         return float("nan"), float("nan")
     total = np.sum(w)
-    xc, yc = np.sum(w * x) / total, np.sum(w * y) / total
+    xc, yc = centre
     a = 2.0 * np.sqrt(np.sum(w * (x - xc) ** 2) / total)
     b = 2.0 * np.sqrt(np.sum(w * (y - yc) ** 2) / total)
     return float(a), float(b)
+
+
+def particle_masses(snaps: Any, fluid: np.ndarray) -> np.ndarray:
+    """Fluid particle masses up to a common factor: rho_i(0) dx^2 (the solver's masses, one volume dx^2
+    each at t = 0) from the snapshot at t = 0 when there is one, else equal masses."""
+    first = np.flatnonzero(np.abs(snaps["snapshot_time"].values) <= _TIME_TOL)
+    if first.size:
+        return snaps["rho"].values[int(first[0]), fluid].astype(np.float64)
+    return np.ones(int(fluid.sum()))
 
 
 class EllipticalDropAxes(CheckSpec):
@@ -86,6 +109,9 @@ class EllipticalDropAxes(CheckSpec):
     metric: Literal["max_relative_error"] = "max_relative_error"
     strain_rate: float = Field(gt=0.0, description="Initial strain rate A0 of u = -A0 x, v = A0 y [1/s].")
     radius: float = Field(gt=0.0, description="Initial radius R of the drop [m].")
+    centre: tuple[float, float] = Field(
+        (0.0, 0.0), description="Centre of the drop [m], about which the second moments are taken."
+    )
     times: list[float] = Field(
         min_length=1,
         description="Snapshot times at which the semi-axes are compared [s] (in probes.snapshot_times).",
@@ -123,6 +149,7 @@ class EllipticalDropAxes(CheckSpec):
         fluid = snaps["kind"].values == 0
         snap_t = snaps["snapshot_time"].values
         a_ref, b_ref = self.reference_axes()
+        mass = particle_masses(snaps, fluid)
         errors, parts = [], []
         for t, a0, b0 in zip(self.times, a_ref, b_ref, strict=True):
             k = np.flatnonzero(np.abs(snap_t - t) <= _TIME_TOL * max(1.0, t))
@@ -131,9 +158,8 @@ class EllipticalDropAxes(CheckSpec):
             row = int(k[0])
             x = snaps["x"].values[row, fluid].astype(np.float64)  # snapshots may store float32
             y = snaps["y"].values[row, fluid].astype(np.float64)
-            # equal masses (rho0 dx^2 per fluid particle), so V_i is proportional to 1 / rho_i
-            volume = 1.0 / snaps["rho"].values[row, fluid].astype(np.float64)
-            a, b = semi_axes(x, y, volume)
+            volume = mass / snaps["rho"].values[row, fluid].astype(np.float64)
+            a, b = semi_axes(x, y, volume, self.centre)
             ea, eb = a / a0 - 1.0, b / b0 - 1.0
             errors += [ea, eb]
             parts.append(f"t = {t:.4g} s: a {a:.5g} m ({ea:+.2%}), b {b:.5g} m ({eb:+.2%})")
