@@ -36,7 +36,8 @@ def _params():
 def test_case_runs_and_records_what_it_asks_for(path, solver, tmp_path):
     case = load_case(path)
     dx = max(case.convergence.default)
-    rec = run_case(path, solver, dx=dx, t_end=SMOKE_T_END, root=tmp_path)
+    t_end = min(SMOKE_T_END, case.t_end)  # the elliptical drop ends at 4 ms
+    rec = run_case(path, solver, dx=dx, t_end=t_end, root=tmp_path)
     assert rec.status == "ok", rec.reason
     ds = read_results(rec.results_path)
     assert check_results(ds) == []
@@ -48,5 +49,5 @@ def test_case_runs_and_records_what_it_asks_for(path, solver, tmp_path):
     if "front_position" in case.probes.global_quantities:
         expected.add("front_position")
     assert expected <= set(ds.data_vars), expected - set(ds.data_vars)
-    assert float(ds["time"][-1]) == pytest.approx(SMOKE_T_END)
+    assert float(ds["time"][-1]) == pytest.approx(t_end)
     assert ds.attrs["n_steps"] > 0

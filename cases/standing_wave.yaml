@@ -1,0 +1,93 @@
+# A small standing wave in a closed tank: mode 2 of a tank 1 m long with water 0.5 m deep (k H = pi, deep
+# water) against linear theory (Lamb 1932, Hydrodynamics, sections 227-228 and 348-349). Code
+# verification (docs/code_verification.md, section 4).
+name: standing_wave
+description: >-
+  A tank 1 m long holding water 0.5 m deep, with free-slip walls and bed, starts with a flat surface and
+  the velocity of its second standing mode at the instant its elevation passes through zero
+  (amplitude 1 cm at the antinodes). Its frequency and viscous decay rate, fitted to the difference of
+  the levels at the wall and mid-tank, must follow Lamb's linear theory at an asserted order.
+gravity: 9.81
+t_end: 2.0
+fluid:
+  rho0: 1000.0
+  viscosity: 0.005
+  eos: {kind: tait, gamma: 7.0}
+  sound_speed:
+    factor: 10.0
+    velocity_scale: 2.215
+    velocity_scale_note: "sqrt(g H) with H = 0.5 m, the long-wave speed (the mode's phase speed is 1.25 m/s)"
+constants:
+  A: 0.01
+  n: 2
+  L: 1.0
+  H: 0.5
+  k: "n*pi/L"
+  omega: "sqrt(g*k*tanh(k*H))"
+  U: "A*omega/sinh(k*H)"
+initial:
+  # eta = A cos(kx) sin(omega t): at t = 0 the surface is flat and the velocity is the gradient of
+  # phi = (A omega / (k sinh kH)) cosh(ky) cos(kx) cos(omega t), y from the bed (Lamb 1932, section 227);
+  # the pressure is then hydrostatic, the solver's own initial state
+  vx: "-U*cosh(k*y)*sin(k*x)"
+  vy: "U*sinh(k*y)*cos(k*x)"
+geometry:
+  - {kind: tank, name: tank, origin: [0.0, 0.0], size: [1.0, 0.8], layers: 4}
+  - {kind: fluid_block, name: water, origin: [0.0, 0.0], size: [1.0, 0.5]}
+probes:
+  output_dt: 0.01
+  gauges:
+    - {name: wall, x: 0.02}
+    - {name: mid, x: 0.5}
+  global_quantities: [kinetic_energy, potential_energy, mass]
+  snapshot_times: [0.0, 2.0]
+numerics:
+  dx: 0.025
+  h_over_dx: 2.0
+  kernel: cubic_spline
+  integrator: symplectic
+  cfl: 0.25
+  alpha: 0.005
+  delta_sph: {kind: fourtakas, coefficient: 0.1}
+  boundary: adami
+  wall_slip: free_slip
+  kernel_correction: none
+references:
+  - name: frequency
+    requirement: >-
+      The second mode oscillates at the frequency of Lamb's linear viscous mode (sections 228 and 349).
+      No order is asserted: along the fixed h/dx = 2 ladder the error changes sign (a smoothing error
+      crossing a floor), and the growing-h/dx ladder stops at -0.4 %.
+    reference: standing_wave_frequency
+    metric: relative_error
+    tolerance: 0.015
+    tolerance_source: >-
+      Resolution study (docs/code_verification.md, section 4.1): the fixed h/dx = 2 ladder measured -5.9 %,
+      -0.007 % and +0.40 % at dx = 0.05, 0.025, 0.0125 m (the sign changes: no order); 1.5 % lies between
+      the finer two and the 2.5 % that a 5 % gravity error moves the frequency by (omega ~ sqrt(g)).
+    gauges: [wall, mid]
+    mode: 2
+  - name: decay_rate
+    requirement: >-
+      The second mode's amplitude decays at the rate of Lamb's linear viscous mode (section 349). No order
+      is asserted while the walls are run no-slip (their Stokes-layer damping grows as it is resolved).
+    reference: standing_wave_decay
+    metric: relative_error
+    tolerance: 0.3
+    tolerance_source: >-
+      Resolution study (docs/code_verification.md, section 4.1): +14 % at the default dx, most of it the
+      artificial viscosity's alpha h c0 / 8 (+16 % predicted), and +21 % at dx = 0.0125, where the no-slip
+      walls' Stokes layers begin to be resolved; 30 % lies between those and the -57 % and +47 % of a
+      viscosity five times too small and an alpha five times too large.
+    gauges: [wall, mid]
+    mode: 2
+  - name: contained
+    requirement: No fluid particle passes through a wall.
+    reference: wall_containment
+    metric: fraction
+    tolerance: 0.0
+    tolerance_source: "Physics: a wall is impermeable, so no particle may cross it."
+convergence:
+  default: [0.05, 0.025, 0.0125]
+  nightly: [0.05, 0.025, 0.0125, 0.00625]
+  h_rule: fixed
