@@ -25,3 +25,46 @@ hydrostatic_tank:
   gate_lag: The tank has no moving body, so a lag of the bodies' motion changes nothing.
 dam_break:
   gate_lag: The dam break has no moving body, so a lag of the bodies' motion changes nothing.
+standing_wave:
+  kernel_gradient_x1.05: >-
+    A factor on the kernel gradient multiplies the pressure force, which in a weakly compressible fluid is a
+    factor on the EOS stiffness (c0 x 1.025): the flow is the same with a pressure 5 % lower. The wave is
+    nearly incompressible (Ma = 0.004), so its frequency and decay do not see the stiffness (measured shift
+    0.1 % of frequency, well inside the 1.5 % tolerance).
+  pressure_one_side: >-
+    The one-sided term adds 2 p grad(rho) / rho^2 to the pressure force, 2 g H / c0^2 = 2 % of gravity at
+    the bed of this column (c0 = 10 sqrt(g H)), acting on the still part of the pressure; the wave's own
+    pressure is 1 % of it. Measured: no change of the frequency (6e-6) or the decay (0.145 against 0.139).
+  delta_sph_off: >-
+    The Fourtakas et al. (2019) density diffusion vanishes on the hydrostatic state and its dissipation on a
+    wave of k h = 0.3 is far below the artificial viscosity's; without it the decay error falls from 14 % to
+    9 % and the frequency moves by 0.9 %, both inside their tolerances.
+  dt_x1.5: >-
+    The symplectic scheme stays stable at 1.5 times the step (CFL 0.375) and its O(dt^2) error is far below
+    the spatial error: frequency and decay unchanged to 1e-6.
+  gate_lag: The tank has no moving body, so a lag of the bodies' motion changes nothing.
+elliptical_drop:
+  gravity_plus5: The drop has no gravity (g = 0), so a factor on gravity changes nothing.
+  gravity_minus5: The drop has no gravity (g = 0), so a factor on gravity changes nothing.
+  alpha_x5: The drop runs with alpha = 0 (inviscid, as Monaghan's exact solution), so five times alpha is still 0.
+  viscosity_1e-3: >-
+    The drop's Reynolds number A0 R^2 / nu is 1e5 at nu = 1e-3 m^2/s and its viscous time R^2 / nu is 1000 s
+    against a run of 4 ms: viscosity moves the semi-axes by 1e-5 (measured).
+  viscosity_1e-2: >-
+    A0 R^2 / nu = 1e4 and R^2 / nu = 100 s against a run of 4 ms: viscosity moves the semi-axes by 1e-5
+    (measured).
+  kernel_gradient_x1.05: >-
+    A factor on the pressure force is a factor on the EOS stiffness (c0 x 1.025); the drop's motion is fixed
+    by incompressibility (Ma = 0.07), so only its pressure changes, not its shape (semi-axes moved by 3e-5).
+  pressure_one_side: >-
+    The one-sided term's error 2 p grad(rho) / rho^2 is of order Ma^2 = 0.5 % of the pressure force in this
+    nearly uniform density, and the motion is fixed by incompressibility: semi-axes moved by 1e-6.
+  delta_sph_off: >-
+    The drop starts from its exact pressure with no density noise to remove within 4 ms; without density
+    diffusion the semi-axis error moves from 0.19 % to 0.21 %.
+  wall_pressure_no_gravity: >-
+    The term removed is (g - a_w) . sum rho r W, zero here: no gravity and a fixed plate.
+  dt_x1.5: >-
+    The symplectic scheme stays stable at 1.5 times the step and its O(dt^2) error is far below the spatial
+    error (semi-axes moved by 1e-5).
+  gate_lag: The drop has no moving body, so a lag of the bodies' motion changes nothing.
