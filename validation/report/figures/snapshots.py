@@ -38,9 +38,10 @@ def _snapshot_run(study: Study, case: Case, solver: str) -> tuple[float, xr.Data
 def snapshot_limits(
     case: Case, dx: float, snaps: xr.Dataset | None = None
 ) -> tuple[float, float, float, float]:
-    """Plot limits [m]: the tanks with their wall layers, widened to every snapshot particle."""
+    """Plot limits [m]: the tanks with their wall layers (or the case's domain box), widened to every
+    snapshot particle."""
     x0, x1, y0, y1 = case.domain()
-    pad = max(t.layers for t in case.tanks) * dx + dx
+    pad = max((t.layers for t in case.tanks), default=0) * dx + dx
     lims = [x0 - pad, x1 + pad, y0 - pad, y1 + 0.5 * pad]
     if snaps is not None and snaps.sizes.get("particle", 0) > 0:
         x = snaps["x"].values
