@@ -28,6 +28,7 @@ from validation.kinds.hydrostatic_pressure import HydrostaticPressure
 from validation.kinds.kinetic_energy_rest import KineticEnergyRest
 from validation.kinds.lumped_levels import LumpedLevels
 from validation.kinds.martin_moyce_front import MartinMoyceFront
+from validation.kinds.poiseuille_profile import PoiseuilleProfile
 from validation.kinds.ritter_depth import RitterDepth
 from validation.kinds.ritter_front import RitterFront
 from validation.kinds.ritter_velocity import RitterVelocity
@@ -36,6 +37,8 @@ from validation.kinds.standing_wave_decay import StandingWaveDecay
 from validation.kinds.standing_wave_frequency import StandingWaveFrequency
 from validation.kinds.surface_flatness import SurfaceFlatness
 from validation.kinds.swe_levels import SWELevels
+from validation.kinds.taylor_green_decay import TaylorGreenDecay
+from validation.kinds.taylor_green_velocity import TaylorGreenVelocity
 from validation.kinds.wall_containment import WallContainment
 
 #: Every kind, in the order the README lists them.
@@ -57,6 +60,9 @@ KINDS: tuple[type[CheckSpec], ...] = (
     EnergyBudget,
     LumpedLevels,
     EqualisationTime,
+    PoiseuilleProfile,
+    TaylorGreenVelocity,
+    TaylorGreenDecay,
     StandingWaveFrequency,
     StandingWaveDecay,
     EllipticalDropAxes,
