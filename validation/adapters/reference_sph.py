@@ -183,6 +183,8 @@ def build_config(case: Case, numerics: Numerics, dx: float, t_end: float) -> Any
         delta_sph=numerics.delta_sph.kind,
         delta_coefficient=numerics.delta_sph.coefficient,
         boundary=numerics.boundary,
+        wall_slip=numerics.wall_slip,
+        kernel_correction=numerics.kernel_correction,
         integrator=numerics.integrator,
         cfl=numerics.cfl,
         snapshot_times=tuple(case.probes.snapshot_schedule(t_end)),
