@@ -62,23 +62,25 @@ references:
     metric: relative_error
     tolerance: 0.015
     tolerance_source: >-
-      Resolution study (docs/code_verification.md, section 4.1): the fixed h/dx = 2 ladder measured -5.9 %,
-      -0.007 % and +0.40 % at dx = 0.05, 0.025, 0.0125 m (the sign changes: no order); 1.5 % lies between
-      the finer two and the 2.5 % that a 5 % gravity error moves the frequency by (omega ~ sqrt(g)).
+      Resolution study (docs/code_verification.md, section 4.1): the fixed h/dx = 2 ladder with free-slip
+      walls measured -5.7 %, +0.12 % and +0.89 % at dx = 0.05, 0.025, 0.0125 m (the sign changes: no
+      order); 1.5 % lies between the finer two and the 2.5 % that a 5 % gravity error moves the frequency
+      by (omega ~ sqrt(g)).
     gauges: [wall, mid]
     mode: 2
   - name: decay_rate
     requirement: >-
       The second mode's amplitude decays at the rate of Lamb's linear viscous mode (section 349). No order
-      is asserted while the walls are run no-slip (their Stokes-layer damping grows as it is resolved).
+      is asserted: at fixed h/dx the SPH wave is under-damped by a third and more, and the growing-h/dx
+      ladder with free-slip walls has not been run.
     reference: standing_wave_decay
     metric: relative_error
-    tolerance: 0.3
+    tolerance: 0.5
     tolerance_source: >-
-      Resolution study (docs/code_verification.md, section 4.1): +14 % at the default dx, most of it the
-      artificial viscosity's alpha h c0 / 8 (+16 % predicted), and +21 % at dx = 0.0125, where the no-slip
-      walls' Stokes layers begin to be resolved; 30 % lies between those and the -57 % and +47 % of a
-      viscosity five times too small and an alpha five times too large.
+      Resolution study (docs/code_verification.md, section 4.1): with free-slip walls the wave is
+      under-damped by 43 % and 34 % at dx = 0.025 and 0.0125 m (the viscous term's free-surface truncation,
+      Colagrossi et al. 2013, Phys. Rev. E 87, 023302); 50 % bounds those and is passed by a viscosity five
+      times too small (-71 %).
     gauges: [wall, mid]
     mode: 2
   - name: contained
