@@ -163,13 +163,26 @@ def grid_cells(case: Case, numerics: Numerics, dx: float) -> int:
     return Grid.with_skin(run_domain(case, numerics, dx), radius).n_cells
 
 
+def _block_count(case: Case, block: FluidBlock, dx: float) -> int:
+    """Particles of a fluid block, following its free surface ``initial.eta`` when the case gives one
+    (the filling rule of :func:`validation.case_geometry.block_lattice`)."""
+    text = case.initial.eta.get(block.name)
+    if text is None:
+        return fluid_block_count(block, dx)
+    from validation.case import InitialFields, case_constants
+    from validation.expressions import compile_expression
+
+    eta = compile_expression(text, case_constants(case), InitialFields.VARIABLES["eta"])
+    return int(geo.block_lattice(block, dx, eta)[0].size)
+
+
 def estimate_run(
     case: Case, dx: float, t_end: float | None = None, numerics: Numerics | None = None
 ) -> RunEstimate:
     """Particle count and peak memory of a reference-solver run of ``case`` at ``dx`` (nothing allocated)."""
     numerics = numerics or case.numerics
     t_end = case.t_end if t_end is None else t_end
-    n_fluid = sum(fluid_block_count(b, dx) for b in case.fluid_blocks)
+    n_fluid = sum(_block_count(case, b, dx) for b in case.fluid_blocks)
     n_wall = sum(tank_wall_count(t, dx) for t in case.tanks) + plate_wall_count(case, numerics, dx)
     n_body = sum(body_count(b) for b in case.moving_bodies)
     n = n_fluid + n_wall + n_body
