@@ -219,7 +219,9 @@ constants: {A: 0.05, W: 2.0}
 
 
 def test_free_surface_eta_fills_under_the_surface(case_text):
-    text = case_text("hydrostatic_tank").replace("t_end: 2.0\n", "t_end: 2.0\n" + FREE_SURFACE.strip() + "\n")
+    text = case_text("hydrostatic_tank").replace(
+        "gravity: 9.81\n", "gravity: 9.81\n" + FREE_SURFACE.strip() + "\n"
+    )
     case = parse_case(text)
     block = case.fluid_blocks[0]
     eta = compile_expression(case.initial.eta["water"], case_constants(case), ("x",))
@@ -247,7 +249,7 @@ def test_free_surface_eta_fills_under_the_surface(case_text):
 )
 def test_bad_eta_is_named(case_text, eta, words):
     block = FREE_SURFACE.replace('{water: "A*cos(pi*x/W)"}', eta).strip()
-    text = case_text("hydrostatic_tank").replace("t_end: 2.0\n", "t_end: 2.0\n" + block + "\n")
+    text = case_text("hydrostatic_tank").replace("gravity: 9.81\n", "gravity: 9.81\n" + block + "\n")
     issues = _issues(text)
     assert any(p.startswith("initial.eta") and words in m for p, m in issues), issues
 

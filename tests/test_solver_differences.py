@@ -29,7 +29,7 @@ def test_pysph_runs_the_gate_in_the_nightly_only():
     case = load_case(GATE)
     assert "pysph" not in case_solvers(case)
     assert "pysph" in case_solvers(case, "nightly")
-    assert solver_ladder(case, "reference_sph", "nightly") == [0.02, 0.01]
+    assert solver_ladder(case, "reference_sph", "nightly") == [0.04, 0.02, 0.01]
     tasks, _ = plan_nightly([GATE])
     peer = [t for t in tasks if t.solver == "pysph"]
     assert [(t.variant, t.dx) for t in peer] == [("default", 0.02)]
@@ -54,11 +54,11 @@ def _with_nightly_solvers(block: str) -> str:
 
 def test_a_nightly_solver_off_the_nightly_ladder_is_refused_naming_the_field():
     bad = _with_nightly_solvers(
-        "  nightly_solvers:\n    pysph: {dx: [0.04], reason: too slow for the default ladder}\n"
+        "  nightly_solvers:\n    pysph: {dx: [0.03], reason: too slow for the default ladder}\n"
     )
     with pytest.raises(CaseError) as err:
         parse_case(bad, "gate_transfer.yaml")
-    assert "convergence" in str(err.value) and "nightly_solvers.pysph.dx: 0.04 not on the nightly" in str(
+    assert "convergence" in str(err.value) and "nightly_solvers.pysph.dx: 0.03 not on the nightly" in str(
         err.value
     )
 

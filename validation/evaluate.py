@@ -72,7 +72,7 @@ def solver_ladder(case: Case, solver: str, which: str) -> list[float]:
     >>> from validation.case import CASES_DIR, load_case
     >>> case = load_case(CASES_DIR / "gate_transfer.yaml")
     >>> solver_ladder(case, "reference_sph", "nightly"), solver_ladder(case, "pysph", "nightly")
-    ([0.02, 0.01], [0.02])
+    ([0.04, 0.02, 0.01], [0.02])
     >>> solver_ladder(case, "pysph", "default"), "pysph" in case_solvers(case)
     ([], False)
     """
