@@ -321,7 +321,10 @@ def adami_wall_state(
       m_j = rho_j V_j are continuous across the wall. With a fixed wall mass rho0 V_w the fluid next to the
       wall is pulled into it by about (p_i / rho_i) (rho_w - rho0) / (rho_w h), which grows as 1 / dx
       (-0.15 g, -0.31 g, -0.62 g in the bed row of 0.9 m of water at dx = 0.05, 0.025, 0.0125 m;
-      docs/still_water.md);
+      docs/still_water.md). Moving bodies keep m_b = rho0 V_b: with the per-face masses rho_w V_b of the
+      thin-body states (``thin_body_states``) a splash particle went through the gate of ``gate_transfer`` at
+      t = 2.56 s at dx = 0.02 m, with rho0 V_b the same run reached its steady-state stop (one run each,
+      2026-12-16); the bed-row imbalance the fix removes is a still-water effect of fixed walls;
     * p_w is clipped at zero (a choice of this solver, not of the paper): a negative extrapolated pressure,
       e.g. at a free surface along a rising gate, would pull the fluid into the wall, as the clamp rho >= rho0
       of dynamic boundaries prevents for those (Crespo et al. 2015). Without it, fluid went through the
@@ -384,7 +387,8 @@ def adami_wall_state(
             p[w] = pw
             rho[w] = rho_w
             p_rho2[w] = pw / (rho_w * rho_w)
-            mass[w] = rho_w * volume[w]
+            if kind[w] == WALL:  # bodies keep rho0 V_b: see the docstring
+                mass[w] = rho_w * volume[w]
             if prm.slip_id == SLIP_FREE_SLIP:
                 wvx[w] = sum_vx / sum_w
                 wvy[w] = sum_vy / sum_w
@@ -592,7 +596,6 @@ def thin_body_states(
         p[a] = pw
         rho[a] = rw
         p_rho2[a] = prw
-        mass[a] = rw * volume[a]  # the face mass rho_w V_w (adami_wall_state); the other face scales it
         wvx[a] = gvx
         wvy[a] = gvy
         pw, rw, prw, gvx, gvy = extrapolated_state(
@@ -824,7 +827,6 @@ def pairs_in_range(
                 uy = vy[i] - vy[j]
             else:
                 if thin and kind[j] != WALL and line_offset(lines, body[j], xi, yi) >= 0.0:
-                    m_j = mass[j] / rho[j] * faces.rho[j]  # rho_w V_w of this face (thin_body_states)
                     rho_j = faces.rho[j]
                     p_rho2_j = faces.p_rho2[j]
                     ux = vx[i] - faces.wvx[j]
@@ -862,7 +864,6 @@ def pairs_in_range(
             uy = vy[j] - wvy[i]
             if thin and kind[i] != WALL:
                 if line_offset(lines, body[i], x[j], y[j]) >= 0.0:
-                    m_w = mass[i] / rho[i] * faces.rho[i]  # rho_w V_w of this face (thin_body_states)
                     rho_w = faces.rho[i]
                     p_rho2_w = faces.p_rho2[i]
                     ux = vx[j] - faces.wvx[i]
