@@ -377,31 +377,16 @@ def adami_wall_state(
                     sum_ry += rho[f] * ry * wwf
                     sum_vx += vx[f] * wwf
                     sum_vy += vy[f] * wwf
-        if sum_w > 0.0:
-            sum_rx *= prm.wall_hydrostatic
-            sum_ry *= prm.wall_hydrostatic
-            bx = prm.gx + prm.fx
-            by = prm.gy + prm.fy
-            pw = max(adami_wall_pressure(sum_pw, sum_rx, sum_ry, sum_w, bx, by, awx[w], awy[w]), 0.0)
-            rho_w = density_from_pressure(prm.eos_id, pw, prm.rho0, prm.c0, prm.eos_p1, prm.eos_p2)
-            p[w] = pw
-            rho[w] = rho_w
-            p_rho2[w] = pw / (rho_w * rho_w)
-            if kind[w] == WALL:  # bodies keep rho0 V_b: see the docstring
-                mass[w] = rho_w * volume[w]
-            if prm.slip_id == SLIP_FREE_SLIP:
-                wvx[w] = sum_vx / sum_w
-                wvy[w] = sum_vy / sum_w
-            else:
-                wvx[w] = 2.0 * vx[w] - sum_vx / sum_w
-                wvy[w] = 2.0 * vy[w] - sum_vy / sum_w
-        else:
-            p[w] = 0.0
-            p_rho2[w] = 0.0
-            rho[w] = prm.rho0
-            mass[w] = prm.rho0 * volume[w]
-            wvx[w] = vx[w]
-            wvy[w] = vy[w]
+        pw, rho_w, p_rho2_w, gvx, gvy = extrapolated_state(
+            sum_w, sum_pw, sum_rx, sum_ry, sum_vx, sum_vy, vx[w], vy[w], awx[w], awy[w], prm
+        )
+        p[w] = pw
+        rho[w] = rho_w
+        p_rho2[w] = p_rho2_w
+        if kind[w] == WALL:  # bodies keep rho0 V_b: see the docstring
+            mass[w] = rho_w * volume[w]
+        wvx[w] = gvx
+        wvy[w] = gvy
 
 
 BONET_LOK_MIN_DET = 0.1
