@@ -295,3 +295,65 @@ def test_sensitivity_command_refuses_an_unknown_fault(capsys):
 
     assert main(["sensitivity", "hydrostatic_tank", "--fault", "gravity_x2"]) == 2
     assert "unknown fault 'gravity_x2'" in capsys.readouterr().err
+
+
+def test_order_cells_judge_the_observed_order_over_the_ladder_with_the_fault_at_every_rung(tmp_path):
+    """A copy of the still tank with one rung fewer (ladder 0.1, 0.05) that asserts order 2 on its pressure
+    checks: the plan adds the rung runs, and the matrix gets one order cell per asserted check and fault, the
+    observed order of the same convergence row ``make validate`` computes, judged by the case's band."""
+    import yaml
+
+    from validation.case import CASES_DIR, load_case
+    from validation.cli import main
+    from validation.sensitivity.plan import asserted_orders
+
+    data = yaml.safe_load((CASES_DIR / "hydrostatic_tank.yaml").read_text())
+    data["numerics"]["dx"] = 0.05
+    data["convergence"] = {"default": [0.1, 0.05]}
+    case_path = tmp_path / "coarse_tank.yaml"
+    case_path.write_text(yaml.safe_dump(data, sort_keys=False))
+    case = load_case(case_path)
+    assert asserted_orders(case) == ["pressure_profile", "bottom_pressure"]
+
+    tasks = plan([case_path], ["gravity_plus5"])
+    assert sorted((t.fault, t.dx, t.rung) for t in tasks if t.solver == "reference_sph") == [
+        ("gravity_plus5", 0.05, False),
+        ("gravity_plus5", 0.1, True),
+        (CONTROL, 0.05, False),
+        (CONTROL, 0.1, True),
+    ]
+    assert all(not t.rung for t in plan([case_path], ["gravity_plus5"], orders=False))
+
+    out = tmp_path / "sens"
+    args = ["sensitivity", str(case_path), "--fault", "gravity_plus5", "--workers", "1"]
+    args += ["--out", str(out), "--runs", str(tmp_path / "runs")]
+    main(args)
+    m = load_matrix(out)
+    assert m.cases == ["hydrostatic_tank"] and m.fault_names("hydrostatic_tank") == [CONTROL, "gravity_plus5"]
+    assert [r.dx for r in m.rungs("hydrostatic_tank", CONTROL)] == [0.1]
+    assert m.run("hydrostatic_tank", CONTROL).dx == 0.05
+    for fault in (CONTROL, "gravity_plus5"):
+        cell = m.cell("hydrostatic_tank", fault, "pressure_profile (order)")
+        coarse = m.cell("hydrostatic_tank", fault, "pressure_profile")
+        assert cell is not None and cell.is_order and cell.expected == 2.0 and cell.tolerance == 0.4
+        assert math.isfinite(cell.value) and "over dx = 0.05, 0.1" in cell.detail
+        assert f"{coarse.value:.3g}" in cell.detail  # the metric at the matrix's dx is the finest rung's
+        assert cell.verdict == (PASS if abs(cell.value - 2.0) <= 0.4 else FAIL)
+        assert cell.caught == (fault != CONTROL and cell.verdict == FAIL)
+    text = (out / "matrix.md").read_text()
+    assert "`pressure_profile (order)`" in text and "/ 2 ± 0.4" in text
+    rows = list(csv.DictReader((out / "matrix.csv").open()))
+    assert {r["expected_order"] for r in rows if r["check"].endswith("(order)")} == {"2.0"}
+
+
+def test_an_order_cell_is_narrow_just_outside_its_band_and_a_stop_is_never_narrow():
+    def order(value: float) -> Cell:
+        return Cell(
+            "tank", "x", "p (order)", "reference_sph", value, 0.4, FAIL, True, "observed_order", "", 2.0
+        )
+
+    assert order(1.58).is_order and order(1.58).narrow  # 0.42 outside 2 +- 0.4: within 1.1 bands
+    assert not order(1.0).narrow  # far outside
+    assert not order(2.0).narrow  # inside its band: failed by a rung's stop, not narrowly
+    metric = Cell("tank", "x", "p", "reference_sph", 0.021, 0.02, FAIL, True, "relative_l2")
+    assert not metric.is_order and metric.narrow

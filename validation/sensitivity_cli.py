@@ -37,14 +37,14 @@ def cmd_sensitivity(args: argparse.Namespace) -> int:
             case = load_case(p)
             cases[case.name], case_paths[case.name] = case, Path(p).resolve()
         expectations = sens.load_expectations(args.expectations)
-        tasks = sens.plan(paths, args.fault, dx=args.dx, t_end=args.t_end)
+        tasks = sens.plan(paths, args.fault, dx=args.dx, t_end=args.t_end, orders=args.orders)
     except (CaseError, sens.ExpectationsError, ValueError) as exc:
         print(str(exc), file=sys.stderr)
         return EXIT_BAD_INPUT
     if not args.allow_large:
         for case in cases.values():
-            dx = args.dx if args.dx is not None else case.numerics.dx
-            refusal = memory_refusal(case, [dx], [sens.FAULTED_SOLVER], args.t_end)
+            spacings = sorted({t.dx for t in tasks if t.case == case.name})
+            refusal = memory_refusal(case, spacings, [sens.FAULTED_SOLVER], args.t_end)
             if refusal:
                 _err(refusal)
                 return EXIT_BAD_INPUT
@@ -69,6 +69,7 @@ def cmd_sensitivity(args: argparse.Namespace) -> int:
         expectations=expectations,
         t_end={n: args.t_end if args.t_end is not None else c.t_end for n, c in cases.items()},
         default_numerics={n: not non_default for n in cases},
+        matrix_dx={n: args.dx if args.dx is not None else c.numerics.dx for n, c in cases.items()},
     )
     written = sens.write_matrix(matrix, out)
     for name in matrix.cases:
@@ -109,6 +110,12 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     p.add_argument("--dx", type=float, help="spacing [m] instead of the case's (tests; marked non-default)")
     p.add_argument(
         "--t-end", type=float, dest="t_end", help="end time [s] instead of the case's (tests; non-default)"
+    )
+    p.add_argument(
+        "--no-orders",
+        dest="orders",
+        action="store_false",
+        help="skip the rung runs behind the order cells (cases that assert an order of convergence)",
     )
     p.add_argument("--allow-large", action="store_true", help=ALLOW_LARGE_HELP)
     p.set_defaults(func=cmd_sensitivity)

@@ -1,7 +1,14 @@
-"""The evaluation of faulted runs: every check of the unchanged case, by :mod:`validation.evaluate`."""
+"""The evaluation of faulted runs: every check of the unchanged case, by :mod:`validation.evaluate`.
+
+Two kinds of cell: a check's metric on the run at the matrix's dx, and, for a check that asserts an order
+of convergence, its *order cell*: the observed order of its metric over the case's default ladder with the
+fault planted at every rung, judged by the case's two-sided band (:func:`validation.evaluate.convergence_row`,
+the row ``make validate`` reports). A rung that stopped early or left no results fails the order cell.
+"""
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from datetime import UTC, datetime
 from pathlib import Path
@@ -54,6 +61,67 @@ def cells_for_run(
     return cells
 
 
+def order_cells(
+    case: Any, fault: str, runs: Sequence[RunRecord], study: Any, control: Mapping[str, str]
+) -> list[Cell]:
+    """The order cells of ``fault`` on ``case`` from its runs at every rung (``runs``: the fault's own, at
+    each dx of the ladder, and the peers').
+
+    Each is the convergence row that ``make validate`` computes for the check (observed order, asserted
+    order and band, verdict), on the faulted runs. A rung run that stopped early or failed fails the cell
+    with its reason: a defect that stops a finer run is caught, never excused.
+    """
+    from validation.evaluate import convergence_rows, early_stop, evaluate_case
+    from validation.sensitivity.plan import asserted_orders
+
+    names = asserted_orders(case)
+    if not names:
+        return []
+    mine = sorted((r for r in runs if r.solver == FAULTED_SOLVER), key=lambda r: -r.dx)
+    stops = []
+    for rec in mine:
+        ds = study.results(case.name, FAULTED_SOLVER, rec.dx) if rec.has_results else None
+        why = (early_stop(case, ds, rec) if ds is not None else (rec.reason or rec.status)) or ""
+        if why:
+            stops.append(f"dx = {rec.dx:g}: {why}")
+    results = [r for r in evaluate_case(case, list(runs), study) if r.solver == FAULTED_SOLVER]
+    cells = []
+    for row in convergence_rows(case, results):
+        if row.check not in names or row.solver != FAULTED_SOLVER or row.expected_order is None:
+            continue
+        verdict, detail = (
+            row.verdict,
+            (
+                f"order {row.observed_order:.3g} against {row.expected_order:g} +- {row.order_tolerance:g} "
+                f"over dx = {', '.join(f'{d:g}' for d in row.dx)} "
+                f"(metric {', '.join(f'{v:.3g}' for v in row.values)})"
+            ),
+        )
+        if stops:
+            verdict = FAIL
+            detail = f"a rung stopped early ({'; '.join(stops)}); partial results never pass; {detail}"
+        if verdict not in (PASS, FAIL):
+            verdict = FAIL
+        name = f"{row.check} (order)"
+        caught = fault != CONTROL and verdict in CAUGHT_VERDICTS
+        cells.append(
+            Cell(
+                case=case.name,
+                fault=fault,
+                check=name,
+                solver=FAULTED_SOLVER,
+                value=float(row.observed_order),
+                tolerance=float(row.order_tolerance),
+                verdict=verdict,
+                caught=caught,
+                metric="observed_order",
+                detail=detail,
+                expected=float(row.expected_order),
+            )
+        )
+    return cells
+
+
 def evaluate_matrix(
     cases: Mapping[str, Any],
     case_paths: Mapping[str, Path],
@@ -62,6 +130,7 @@ def evaluate_matrix(
     expectations: Mapping[str, Mapping[str, str]],
     t_end: Mapping[str, float] | None = None,
     default_numerics: Mapping[str, bool] | None = None,
+    matrix_dx: Mapping[str, float] | None = None,
 ) -> Matrix:
     """The matrix of ``records``: every check of each unchanged case on each of its faulted runs.
 
@@ -69,7 +138,8 @@ def evaluate_matrix(
     unfaulted peer runs (the shallow-water model some checks compare with), by
     :func:`validation.evaluate.evaluate_case`.
     ``t_end`` (per case, default the case's) and ``default_numerics`` (per case, default True) say what the
-    runs were asked for.
+    runs were asked for; ``matrix_dx`` (per case, default the case's ``numerics.dx``) the spacing of the
+    matrix's rows: runs at other spacings are rung runs, evaluated into order cells (:func:`order_cells`).
     """
     from reference_solver.faults import FAULTS
     from validation.evaluate import evaluate_case, study_provenance
@@ -79,10 +149,15 @@ def evaluate_matrix(
     t_end = dict(t_end or {})
     cells: list[Cell] = []
     runs: list[FaultRun] = []
+    matrix_dx = dict(matrix_dx or {})
     for name, case in cases.items():
+        dx0 = float(matrix_dx.get(name, case.numerics.dx))
         mine = [r for r in records if r.case == name]
-        peers = [r for r in mine if r.solver != FAULTED_SOLVER]
-        faulted = sorted((r for r in mine if r.solver == FAULTED_SOLVER), key=lambda r: r.fault != CONTROL)
+        at_dx0 = [r for r in mine if math.isclose(r.dx, dx0)]
+        peers = [r for r in at_dx0 if r.solver != FAULTED_SOLVER]
+        faulted = sorted((r for r in at_dx0 if r.solver == FAULTED_SOLVER), key=lambda r: r.fault != CONTROL)
+        rung_runs = [r for r in mine if r.solver == FAULTED_SOLVER and not math.isclose(r.dx, dx0)]
+        all_peers = [r for r in mine if r.solver != FAULTED_SOLVER]
         control: dict[str, str] = {}
         for rec in faulted:
             study = Study(
@@ -95,9 +170,37 @@ def evaluate_matrix(
             )
             results = [r for r in evaluate_case(case, study.runs, study) if r.solver == FAULTED_SOLVER]
             row = cells_for_run(case, rec.fault, results, rec, control)
+            ladder = [rec, *(r for r in rung_runs if r.fault == rec.fault)]
+            if len(ladder) > 1:
+                ladder_study = Study(
+                    cases={name: case},
+                    case_paths={name: case_paths[name]},
+                    runs=[*ladder, *all_peers],
+                    checks=[],
+                    convergence=[],
+                    provenance={},
+                )
+                row += order_cells(case, rec.fault, ladder_study.runs, ladder_study, control)
             if rec.fault == CONTROL:
                 control = {c.check: c.verdict for c in row}
             cells += row
+            runs += [
+                FaultRun(
+                    case=name,
+                    fault=r.fault,
+                    solver=r.solver,
+                    dx=r.dx,
+                    t_end=float(t_end.get(name, case.t_end)),
+                    default_numerics=default_numerics.get(name, True),
+                    status=r.status,
+                    reason=r.reason,
+                    wall_time_s=r.wall_time_s,
+                    reused=r.reused,
+                    folder=r.folder,
+                    rung=True,
+                )
+                for r in ladder[1:]
+            ]
             runs.append(
                 FaultRun(
                     case=name,

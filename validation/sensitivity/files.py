@@ -28,6 +28,7 @@ CSV_COLUMNS: tuple[str, ...] = (
     "default_numerics",
     "metric",
     "detail",
+    "expected_order",
 )
 
 
@@ -35,12 +36,11 @@ def write_matrix(matrix: Matrix, out_dir: str | Path = SENSITIVITY_DIR) -> dict[
     """Write ``matrix.csv``, ``matrix.json`` and ``matrix.md`` into ``out_dir`` atomically."""
     out = Path(out_dir)
     paths = {"csv": out / "matrix.csv", "json": out / "matrix.json", "md": out / "matrix.md"}
-    runs = {(r.case, r.fault): r for r in matrix.runs}
     buf = io.StringIO()
     writer = csv.DictWriter(buf, fieldnames=list(CSV_COLUMNS), lineterminator="\n")
     writer.writeheader()
     for c in matrix.cells:
-        run = runs.get((c.case, c.fault))
+        run = matrix.run(c.case, c.fault)
         writer.writerow(
             {
                 "case": c.case,
@@ -56,6 +56,7 @@ def write_matrix(matrix: Matrix, out_dir: str | Path = SENSITIVITY_DIR) -> dict[
                 "default_numerics": run.default_numerics if run else "",
                 "metric": c.metric,
                 "detail": c.detail,
+                "expected_order": c.expected if c.is_order else "",
             }
         )
     with atomic_path(paths["csv"]) as tmp:

@@ -33,17 +33,26 @@ class Cell:
     caught: bool
     metric: str = ""
     detail: str = ""
+    expected: float = math.nan
+    """The asserted order of an *order cell* (``value`` is then the observed order over the case's default
+    ladder and ``tolerance`` the two-sided band); NaN for a cell of one run's metric."""
+
+    @property
+    def is_order(self) -> bool:
+        """An order cell: a check's observed order over the ladder, each rung run with the fault."""
+        return math.isfinite(self.expected)
 
     @property
     def narrow(self) -> bool:
-        """A metric past its tolerance by less than :data:`NARROW_MARGIN` (not an error, a stop or an n/a)."""
-        return (
-            self.caught
-            and self.verdict == FAIL
-            and math.isfinite(self.value)
-            and self.tolerance > 0
-            and self.tolerance < self.value < NARROW_MARGIN * self.tolerance
-        )
+        """A metric past its tolerance by less than :data:`NARROW_MARGIN` (not an error, a stop or an n/a).
+
+        For an order cell: an observed order outside its band by less than that margin of the band.
+        """
+        if not (self.caught and self.verdict == FAIL and math.isfinite(self.value) and self.tolerance > 0):
+            return False
+        if self.is_order:
+            return self.tolerance < abs(self.value - self.expected) < NARROW_MARGIN * self.tolerance
+        return self.tolerance < self.value < NARROW_MARGIN * self.tolerance
 
 
 @dataclass
@@ -61,6 +70,8 @@ class FaultRun:
     wall_time_s: float = 0.0
     reused: bool = False
     folder: str = ""
+    rung: bool = False
+    """A run at another rung of the default ladder, behind the order cells only."""
 
 
 @dataclass
@@ -95,18 +106,23 @@ class Matrix:
     @property
     def cases(self) -> list[str]:
         """Case names in the order they first appear."""
-        return list(dict.fromkeys(r.case for r in self.runs))
+        return list(dict.fromkeys(r.case for r in self.runs if not r.rung))
 
     def checks(self, case: str) -> list[str]:
         return list(dict.fromkeys(c.check for c in self.cells if c.case == case))
 
     def fault_names(self, case: str) -> list[str]:
         """The control first, then the defects in the order they were run."""
-        names = list(dict.fromkeys(r.fault for r in self.runs if r.case == case))
+        names = list(dict.fromkeys(r.fault for r in self.runs if r.case == case and not r.rung))
         return sorted(names, key=lambda f: f != CONTROL)
 
     def run(self, case: str, fault: str) -> FaultRun | None:
-        return next((r for r in self.runs if r.case == case and r.fault == fault), None)
+        """The run of the row (case, fault) at the matrix's dx (not a rung run)."""
+        return next((r for r in self.runs if r.case == case and r.fault == fault and not r.rung), None)
+
+    def rungs(self, case: str, fault: str) -> list[FaultRun]:
+        """The rung runs of (case, fault), behind its order cells."""
+        return [r for r in self.runs if r.case == case and r.fault == fault and r.rung]
 
     def cell(self, case: str, fault: str, check: str) -> Cell | None:
         return next((c for c in self.cells if (c.case, c.fault, c.check) == (case, fault, check)), None)
@@ -196,7 +212,14 @@ class Matrix:
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> Matrix:
         cells = [
-            Cell(**{**c, "value": float(c["value"]), "tolerance": float(c["tolerance"])})
+            Cell(
+                **{
+                    **c,
+                    "value": float(c["value"]),
+                    "tolerance": float(c["tolerance"]),
+                    "expected": float(c.get("expected", math.nan)),
+                }
+            )
             for c in data["cells"]
         ]
         return cls(

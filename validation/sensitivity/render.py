@@ -16,7 +16,10 @@ def _fmt(v: float) -> str:
 def _cell_text(c: Cell | None, fault: str) -> str:
     if c is None:
         return ""
-    figure = f"{_fmt(c.value)} / {_fmt(c.tolerance)}"
+    if c.is_order:
+        figure = f"{_fmt(c.value)} / {c.expected:g} ± {c.tolerance:g}"
+    else:
+        figure = f"{_fmt(c.value)} / {_fmt(c.tolerance)}"
     if fault == CONTROL:
         word = {PASS: "pass", NOT_APPLICABLE: "n/a"}.get(c.verdict, f"**{c.verdict.upper()}**")
         return f"{word} {figure}"
@@ -38,7 +41,10 @@ def render_markdown(matrix: Matrix, level: int = 1) -> str:
         "Each defect of `reference_solver.faults` is planted in the reference solver and every check of",
         "the unchanged case is evaluated on the run (`sphval sensitivity`). A cell reads *verdict value /",
         "tolerance*; a defect is caught when at least one check fails on it (or is n/a where it applied on",
-        "the control). A run that stops early fails its checks.",
+        "the control). A run that stops early fails its checks. A column *check (order)* is the observed",
+        "order of that check's metric over the case's default ladder, each rung run with the defect,",
+        "against the case's asserted order and two-sided band (*order / expected ± band*), as",
+        "`make validate` judges it.",
         "",
         f"Commit `{prov.get('git_commit', '?')}`, {prov.get('date', '?')}. "
         + ("**The control passes and every defect is caught or expected blind.**" if matrix.passed else ""),
@@ -98,11 +104,15 @@ def _case_section(matrix: Matrix, case: str, heading: str) -> list[str]:
             by = "**UNEXPECTEDLY BLIND**"
         shift = matrix.largest_shift(case, fault)
         moved = f"`{shift[0]}` {shift[1]:+.2f} tol" if shift is not None and fault != CONTROL else ""
+        bad_rungs = [r for r in matrix.rungs(case, fault) if r.status != "ok"]
+        if bad_rungs:
+            state += "; rung " + "; ".join(f"dx {r.dx:g} {r.status}: {r.reason}" for r in bad_rungs)
         lines.append(f"| `{fault}` | {state} | " + " | ".join(row) + f" | {by} | {moved} |")
     lines += [
         "",
         f"Caught {len(s.caught)} of {len(s.defects)} defects. *Largest shift*: the check whose metric the",
-        "defect moved most from the control's value, in units of that check's tolerance.",
+        "defect moved most from the control's value, in units of that check's tolerance (an order cell's",
+        "shift: the change of the observed order in units of its band).",
     ]
     if s.narrow:
         lines += [
