@@ -117,6 +117,16 @@ references:
       half of that, g H / (2 c0^2) to first order; for the case's Tait EOS 0.49 % in tank A, 0.12 % in
       tank B, 0.42 % over both, at every dx. A sound speed of c0 / 3 compresses the water eight times as
       much (3.3 % over both tanks, 3.8 % in tank A).
+  - name: gate_stays_put
+    requirement: >-
+      The closed gate stays where the case puts it (its motion table is empty): at every output time the
+      centroid of the gate's particles is where it was at t = 0, within the tolerance, in particle spacings dx.
+    reference: body_motion
+    metric: max_offset_dx
+    tolerance: 0.005
+    tolerance_source: >-
+      placeholder source text to be measured
+    bodies: [gate]
 # Solution functionals (validation/functionals.py), verified along the ladder (validation/solution_verification.py):
 # the face pressures at the probes' depths on each side, averaged over the last second, and the levels.
 functionals:

@@ -204,6 +204,20 @@ references:
     probes: [under_gate]
     time_window: [0.2, 1.5]
     solvers: [reference_sph, pysph]
+  - name: gate_motion
+    requirement: >-
+      The solver moves the gate where the case's motion table says: at every output time the centroid of the
+      gate's particles has moved from its t = 0 position by the table's displacement along the path the
+      particle solvers follow (the table averaged over a tenth of its smallest interval, 0.06 s, which rounds
+      the corners of the lift by at most 7.5 mm), within the tolerance; the largest distance, in particle
+      spacings dx.
+    reference: body_motion
+    metric: max_offset_dx
+    tolerance: 0.005
+    tolerance_source: >-
+      placeholder source text to be measured
+    bodies: [gate]
+    solvers: [reference_sph, pysph]
 # Solution functionals (validation/functionals.py), verified along the ladder (validation/solution_verification.py).
 functionals:
   - kind: peak_kinetic_energy

@@ -19,6 +19,10 @@ those of ``docs/results_format.md``.
   wider than 3 dx; the front is the largest x before that gap. Droplets thrown ahead of the bulk do not count,
   and all fluid particles (not only those near the bed) are used.
 * ``fluid_volume`` in x_min <= x < x_max (``fluid_volumes``): number of fluid particles times dx^dim.
+* ``body_displacement_x``, ``body_displacement_y`` (``body_centroids``): the centroid of each moving body's
+  particles (kind 2, body index ``tags[T_BODY]``) minus its centroid at t = 0, measured from the particle
+  positions, not from the motion law, so that a validation check can compare where the solver moved the body
+  with where the case says it goes.
 
 >>> float(front_position(np.array([0.0, 0.02, 0.04, 0.3]), np.zeros(4, dtype=np.int64), 0.02))
 0.04
@@ -33,7 +37,22 @@ from numba import njit, prange
 
 from .config import Probes
 from .kernels import kernel_w
-from .layout import F_MASS, F_P, F_RHO, F_VX, F_VY, F_X, F_Y, FLUID, N_FIELDS, N_TAGS, T_ID, T_KIND
+from .layout import (
+    BODY,
+    F_MASS,
+    F_P,
+    F_RHO,
+    F_VX,
+    F_VY,
+    F_X,
+    F_Y,
+    FLUID,
+    N_FIELDS,
+    N_TAGS,
+    T_BODY,
+    T_ID,
+    T_KIND,
+)
 
 FRONT_GAP = 3.0
 """A gap wider than this many dx between sorted fluid x ends the connected fluid (``front_position``)."""
@@ -166,6 +185,39 @@ def nearest_fluid_particles(
     return out
 
 
+def body_centroids(x: np.ndarray, y: np.ndarray, tags: np.ndarray, n_bodies: int) -> np.ndarray:
+    """Centroid (x, y) [m] of each moving body's particles, shape (n_bodies, 2): the mean position of the
+    particles of kind 2 whose body index ``tags[T_BODY]`` is b (NaN for a body without particles).
+
+    >>> tags = np.array([[0, 2, 2, 2], [-1, 0, 0, 1], [0, 1, 2, 3]])
+    >>> body_centroids(np.array([9.0, 1.0, 3.0, 5.0]), np.array([9.0, 0.0, 2.0, 4.0]), tags, 2).tolist()
+    [[2.0, 1.0], [5.0, 4.0]]
+    """
+    out = np.full((n_bodies, 2), np.nan)
+    is_body = tags[T_KIND] == BODY
+    for b in range(n_bodies):
+        mine = is_body & (tags[T_BODY] == b)
+        if np.any(mine):
+            out[b, 0] = float(np.mean(x[mine]))
+            out[b, 1] = float(np.mean(y[mine]))
+    return out
+
+
+def body_index(kind: np.ndarray, body_sizes: list[int]) -> np.ndarray:
+    """Body index of each particle (``tags[T_BODY]``: -1 for fluid and walls) when the body particles, of kind
+    2, come body after body with ``body_sizes`` particles each, in the order of ``kind``.
+
+    >>> body_index(np.array([0, 1, 2, 2, 2]), [2, 1]).tolist()
+    [-1, -1, 0, 0, 1]
+    """
+    out = np.full(np.asarray(kind).size, -1, dtype=np.int64)
+    slots = np.flatnonzero(np.asarray(kind) == BODY)
+    if slots.size != sum(body_sizes):
+        raise ValueError(f"{slots.size} body particles, but the bodies have {sum(body_sizes)}")
+    out[slots] = np.repeat(np.arange(len(body_sizes)), body_sizes)
+    return out
+
+
 def probe_arrays(
     x: np.ndarray,
     y: np.ndarray,
@@ -175,11 +227,13 @@ def probe_arrays(
     p: np.ndarray,
     mass: np.ndarray,
     kind: np.ndarray,
+    body: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """``fields`` and ``tags`` (``reference_solver.layout``) holding these particles, for ``ProbeSampler``.
 
     For another solver's particles (the PySPH adapter): the arrays are per particle, fluid and solids alike,
-    ``kind`` 0 fluid, 1 wall, 2 body; the particles keep their order (original id = position).
+    ``kind`` 0 fluid, 1 wall, 2 body, ``body`` the body index of each particle (-1 for fluid and walls;
+    ``body_index``; default: none is a body's); the particles keep their order (original id = position).
     """
     n = np.asarray(x).size
     fields = np.zeros((N_FIELDS, n))
@@ -187,6 +241,7 @@ def probe_arrays(
         fields[row] = values
     tags = np.zeros((N_TAGS, n), dtype=np.int64)
     tags[T_KIND] = kind
+    tags[T_BODY] = -1 if body is None else body
     tags[T_ID] = np.arange(n)
     return fields, tags
 
@@ -199,7 +254,8 @@ class ProbeSampler:
     probes : Probes
         What to sample.
     fields, tags : numpy.ndarray
-        The particle arrays at t = 0 (rows as in ``reference_solver.layout``), used to pick tracked particles.
+        The particle arrays at t = 0 (rows as in ``reference_solver.layout``), used to pick tracked particles
+        and to take each moving body's centroid at t = 0 (bodies are those of kind 2, by ``tags[T_BODY]``).
     dx, h, radius : float
         Particle spacing, smoothing length and kernel support radius [m].
     kernel_id, dim : int
@@ -240,6 +296,9 @@ class ProbeSampler:
             np.asarray(probes.tracked_y0, dtype=np.float64),
         )
         self.tracked_ids = tags[T_ID, slots].copy()
+        bodies = tags[T_BODY][tags[T_KIND] == BODY]
+        self.n_bodies = int(bodies.max()) + 1 if bodies.size else 0
+        self.body_centroid0 = body_centroids(fields[F_X], fields[F_Y], tags, self.n_bodies)
 
     def sample(self, fields: np.ndarray, tags: np.ndarray) -> dict[str, np.ndarray | float]:
         """The values of every recorded series at the current state (pressure row up to date)."""
@@ -297,4 +356,8 @@ class ProbeSampler:
             values["fluid_volume"] = fluid_volumes(
                 x, kind, self.region_x_min, self.region_x_max, self.dx, self.dim
             )
+        if self.n_bodies:
+            moved = body_centroids(x, y, tags, self.n_bodies) - self.body_centroid0
+            values["body_displacement_x"] = moved[:, 0].copy()
+            values["body_displacement_y"] = moved[:, 1].copy()
         return values

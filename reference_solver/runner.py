@@ -77,7 +77,9 @@ class RunResult:
     ``series`` holds ``kinetic_energy``, ``potential_energy``, ``mass`` (n_out,) and, as configured,
     ``water_level`` (n_out, n_gauges), ``velocity_x``, ``velocity_y``, ``pressure``, ``probe_valid``
     (n_out, n_points), ``tracked_x``, ``tracked_y``, ``tracked_vx``, ``tracked_vy`` (n_out, n_tracked),
-    ``front_position`` (n_out,), ``fluid_volume`` (n_out, n_regions).
+    ``front_position`` (n_out,), ``fluid_volume`` (n_out, n_regions) and, where the setup has moving bodies,
+    ``body_displacement_x``, ``body_displacement_y`` (n_out, n_bodies), the bodies in the order of
+    ``body_names``.
     """
 
     time: np.ndarray
@@ -96,6 +98,7 @@ class RunResult:
     h: float
     c0: float
     probes: Probes
+    body_names: tuple[str, ...] = ()
     solver_version: str = field(default_factory=lambda: solver_version())
 
 
@@ -474,4 +477,5 @@ def _result(
         h=config.h,
         c0=config.c0,
         probes=probes,
+        body_names=tuple(system.body_names),
     )

@@ -159,7 +159,12 @@ class MovingBody(StrictModel):
 
     The displacement is interpolated linearly between rows and held constant after the last row; before the
     first row it is that row's value. A width smaller than ``spacing`` gives a single column of particles.
+    The particle solvers move the body along the moving average of that table over ``smoothing_window``
+    (:meth:`path`), so that its velocity is continuous (``reference_solver.motion``).
     """
+
+    #: The moving-average window is this fraction of the table's smallest interval.
+    SMOOTHING_FRACTION: ClassVar[float] = 0.1
 
     kind: Literal["moving_body"]
     name: str = Field(description="Name of the part.")
@@ -199,6 +204,37 @@ class MovingBody(StrictModel):
         return (
             float(np.interp(t, ts, [r.dx for r in self.motion])),
             float(np.interp(t, ts, [r.dy for r in self.motion])),
+        )
+
+    def smoothing_window(self) -> float:
+        """Width tau [s] of the moving average the solvers move the body along: ``SMOOTHING_FRACTION`` of the
+        table's smallest interval (1 s for a table of fewer than two rows, which does not move)."""
+        if len(self.motion) < 2:
+            return 1.0
+        return self.SMOOTHING_FRACTION * float(np.min(np.diff([r.t for r in self.motion])))
+
+    def path(self, t: float) -> tuple[float, float]:
+        """The displacement (dx, dy) [m] the body follows at ``t`` [s]: the table's displacement D averaged
+        over [t - tau/2, t + tau/2], tau = ``smoothing_window()``. It equals D wherever D is linear over the
+        whole window and rounds each row's corner by at most tau |jump of slope| / 8
+        (``reference_solver.motion``, which computes the same path from running integrals; here the average is
+        the trapezoidal rule over the window's ends and the rows inside it, exact for a piecewise-linear D).
+
+        >>> gate = MovingBody(kind="moving_body", name="g", origin=(1.0, 0.0), size=(0.0, 1.0), spacing=0.01,
+        ...                   density=7850.0, motion=[[0.0, 0.0, 0.0], [1.0, 0.0, 1.0]])
+        >>> [round(v, 12) for v in gate.path(0.0) + gate.path(0.5) + gate.path(1.0)]
+        [0.0, 0.0125, 0.0, 0.5, 0.0, 0.9875]
+        """
+        if len(self.motion) < 2:
+            return self.displacement(t)
+        tau = self.smoothing_window()
+        lo, hi = t - 0.5 * tau, t + 0.5 * tau
+        rows = [r.t for r in self.motion if lo < r.t < hi]
+        s = np.array([lo, *rows, hi])
+        d = np.array([self.displacement(float(v)) for v in s])
+        return (
+            float(np.sum(0.5 * (d[1:, 0] + d[:-1, 0]) * np.diff(s)) / tau),
+            float(np.sum(0.5 * (d[1:, 1] + d[:-1, 1]) * np.diff(s)) / tau),
         )
 
 

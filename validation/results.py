@@ -43,6 +43,16 @@ VARIABLES: dict[str, tuple[tuple[str, ...], str, str]] = {
     "front_position": (("time",), "m", "largest x of connected fluid"),
     "fluid_volume": (("time", "region"), "m^2", "fluid volume in the region per metre of width"),
     "gate_discharge": (("time",), "m^2/s", "discharge through the gate per metre of width"),
+    "body_displacement_x": (
+        ("time", "body"),
+        "m",
+        "displacement of the moving body's particle centroid from t = 0, x",
+    ),
+    "body_displacement_y": (
+        ("time", "body"),
+        "m",
+        "displacement of the moving body's particle centroid from t = 0, y",
+    ),
 }
 
 COORDINATES: dict[str, tuple[str, str, str]] = {
@@ -91,6 +101,7 @@ def build_results(
     probes: Sequence[tuple[str, float, float]] = (),
     tracked: Sequence[tuple[str, float, float]] = (),
     regions: Sequence[tuple[str, float, float]] = (),
+    bodies: Sequence[str] = (),
     attrs: dict[str, Any] | None = None,
 ) -> xr.Dataset:
     """Assemble a results Dataset from arrays, checking names and shapes.
@@ -100,6 +111,7 @@ def build_results(
     time : sampling times [s], shape (n_time,).
     series : variables by their format name (see ``VARIABLES``); each of the shape its dims give.
     gauges, probes, tracked, regions : (name, x) / (name, x, y) / (name, x0, y0) / (name, x_min, x_max).
+    bodies : names of the moving bodies (the ``body`` coordinate of ``body_displacement_*``).
     attrs : global attributes (see ``REQUIRED_ATTRS``); ``created`` and ``format_version`` are added.
     """
     time = np.asarray(time, dtype=float)
@@ -117,6 +129,9 @@ def build_results(
         for k, cname in enumerate(names):
             coords[cname] = (dim, np.array([float(r[k + 1]) for r in rows]))
         sizes[dim] = len(rows)
+    if bodies:
+        coords["body"] = ("body", np.array(list(bodies), dtype=str))
+        sizes["body"] = len(bodies)
     data_vars = {}
     for name, values in series.items():
         if name not in VARIABLES:

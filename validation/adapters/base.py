@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any, Protocol
 
@@ -66,8 +66,12 @@ def particle_run_output(
     snapshot_times: np.ndarray,
     snapshot_fields: dict[str, np.ndarray],
     kind: np.ndarray,
+    bodies: Sequence[str] | None = None,
 ) -> RunOutput:
-    """The results and snapshots of a particle solver's run, keeping the quantities the case asks for."""
+    """The results and snapshots of a particle solver's run, keeping the quantities the case asks for.
+
+    ``bodies`` names the columns of ``body_displacement_*`` (default: the case's moving bodies, in file
+    order, the order in which ``reference_sph.build_setup`` lays them out)."""
     wanted = set(case.probes.global_quantities)
     kept = {k: v for k, v in series.items() if k not in OPTIONAL_GLOBALS or k in wanted}
     p = case.probes
@@ -78,6 +82,7 @@ def particle_run_output(
         probes=[(q.name, q.x, q.y) for q in p.points],
         tracked=[(q.name, q.x, q.y) for q in p.tracked],
         regions=[(r.name, r.x_min, r.x_max) for r in p.regions],
+        bodies=_body_names(case, kept, bodies),
         attrs=attrs,
     )
     snapshots = None
@@ -89,3 +94,10 @@ def particle_run_output(
             attrs={"case": case.name, "solver": attrs.get("solver", ""), "dx": attrs.get("dx", 0.0)},
         )
     return RunOutput(results=results, snapshots=snapshots)
+
+
+def _body_names(case: Case, series: dict[str, np.ndarray], bodies: Sequence[str] | None) -> list[str]:
+    """The ``body`` coordinate: only when the run recorded body displacements."""
+    if "body_displacement_x" not in series:
+        return []
+    return list(bodies) if bodies is not None else [b.name for b in case.moving_bodies]

@@ -66,8 +66,9 @@ from validation.adapters.base import Progress, RunOutput, SolverUnavailable, par
 from validation.adapters.reference_sph import run_domain
 from validation.case import Case, Numerics
 
-ADAPTER_VERSION = "2"
-"""Version of this adapter's mapping of a case onto PySPH (part of the solver version)."""
+ADAPTER_VERSION = "3"
+"""Version of this adapter's mapping of a case onto PySPH (part of the solver version; 3: records the
+bodies' displacements)."""
 
 UNAVAILABLE = "PySPH is not installed: pip install -e .[peers]"
 
@@ -438,17 +439,21 @@ def _domain_manager(case: Case) -> Any:
 class _Sampler:
     """Probes of the case at the output times: the reference solver's own ``ProbeSampler``, given every real
     PySPH particle (fluid, walls, bodies; no periodic ghosts), so that point pressures near walls and wet
-    flags follow the same rule."""
+    flags follow the same rule, and each body's displacement is the centroid of its PySPH array's particles
+    (``reference_solver.probes.body_centroids``)."""
 
     def __init__(
         self, case: Case, numerics: Numerics, dx: float, arrays: list[Any], kind: np.ndarray
     ) -> None:
         from reference_solver.kernels import KERNEL_IDS, KERNEL_RADIUS
-        from reference_solver.probes import ProbeSampler
+        from reference_solver.probes import ProbeSampler, body_index
         from validation.adapters.reference_sph import build_probes
 
         h = _h(case, numerics, dx)
         self.kind = kind
+        # the body arrays follow the fluid and the walls, one per body in the setup's order (_particle_arrays)
+        names = {b.name for b in case.moving_bodies}
+        self.body = body_index(kind, [_n_real(pa) for pa in arrays if pa.name in names])
         fields, tags = self._arrays(arrays, np.zeros(_n_real(arrays[0])))
         self.sampler = ProbeSampler(
             build_probes(case),
@@ -470,7 +475,15 @@ class _Sampler:
 
         p = np.concatenate([fluid_p, *(_real(pa, "p") for pa in arrays[1:])])
         return probe_arrays(
-            stacked("x"), stacked("y"), stacked("u"), stacked("v"), stacked("rho"), p, stacked("m"), self.kind
+            stacked("x"),
+            stacked("y"),
+            stacked("u"),
+            stacked("v"),
+            stacked("rho"),
+            p,
+            stacked("m"),
+            self.kind,
+            self.body,
         )
 
     def sample(self, arrays: list[Any], fluid_p: np.ndarray) -> dict[str, Any]:

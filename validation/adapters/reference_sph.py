@@ -80,6 +80,7 @@ def build_setup(case: Case, dx: float, numerics: Numerics | None = None) -> Any:
                 motion_dx=np.array([r.dx for r in rows] or [0.0]),
                 motion_dy=np.array([r.dy for r in rows] or [0.0]),
                 spacing=body.spacing,
+                smoothing_time=body.smoothing_window(),
             )
         )
     x, y = np.concatenate(fx), np.concatenate(fy)
@@ -303,4 +304,5 @@ class ReferenceSPHAdapter:
                 "p": snap.p,
             },
             kind=snap.kind,
+            bodies=res.body_names,
         )

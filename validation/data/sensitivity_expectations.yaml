@@ -95,11 +95,6 @@ gate_transfer:
     neither blows up nor stops (measured), and the symplectic scheme's second-order time error grows by 2.25 from a level far
     below the checks' resolution (measured: peak KE -0.2 %, KE / released energy 0.870 in both; the
     settling time moves by 0.22 of its tolerance, its one-period resolution).
-  gate_lag: >-
-    The lag is one output interval, 0.02 s, of a lift that takes 0.6 s and a transfer of about 3 s: the
-    levels move by their rate times 0.02 s, under a centimetre, below a particle spacing (2 cm) and the
-    run-to-run spread of 2 cm that dt x 1.5 also shows (measured: tank A's level within 1.8 cm of the
-    control's, peak KE +0.2 %, the jet velocity against the shallow-water model 0.091 against 0.095).
   gravity_plus5: >-
     Gravity x 1.05 speeds the transfer by sqrt(1.05): times -2.4 %, velocities +2.5 %, kinetic energies
     +5 %, and leaves its end, the communicating-vessels level, where it was (measured at dx = 0.02 m: the

@@ -17,6 +17,7 @@ from typing import Annotated, Union
 from pydantic import Field
 
 from validation.checks import CheckSpec
+from validation.kinds.body_motion import BodyMotion
 from validation.kinds.elliptical_drop_axes import EllipticalDropAxes
 from validation.kinds.energy_budget import EnergyBudget
 from validation.kinds.equalisation_time import EqualisationTime
@@ -73,6 +74,7 @@ KINDS: tuple[type[CheckSpec], ...] = (
     TaylorGreenDecay,
     FacePressure,
     LevelsKept,
+    BodyMotion,
     StandingWaveFrequency,
     StandingWaveDecay,
     EllipticalDropAxes,
