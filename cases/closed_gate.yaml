@@ -125,7 +125,10 @@ references:
     metric: max_offset_dx
     tolerance: 0.005
     tolerance_source: >-
-      placeholder source text to be measured
+      Theory: the gate's table is empty, so a solver that places its body on its path leaves it where it is
+      to round-off; the bound is gate_transfer's gate_motion, below the distance one time step of the
+      acoustic CFL limit moves a body at 1 m/s (0.0073 dx; measured there): a gate that drifts from its
+      place by 0.1 mm at dx = 0.02 m fails.
     bodies: [gate]
 # Solution functionals (validation/functionals.py), verified along the ladder (validation/solution_verification.py):
 # the face pressures at the probes' depths on each side, averaged over the last second, and the levels.

@@ -215,7 +215,13 @@ references:
     metric: max_offset_dx
     tolerance: 0.005
     tolerance_source: >-
-      placeholder source text to be measured
+      Theory and a measured step: the motion is an input, so a solver that places its body on the path
+      reproduces it to round-off (measured 2.1e-15 dx at dx = 0.08 m to t = 0.3 s); the tolerance is set
+      below the lift of a single time step, so that a body one step behind its path fails. The acoustic step
+      cfl h / c0 = 0.25 x 1.3 dx / 44.3 m/s lifts the gate at 1 m/s by 0.0073 dx at every dx of the
+      fixed-h/dx ladder (measured: median dt 5.53e-4 s at dx = 0.08 m, 0.0069 dx; 69,268 steps in 10 s at
+      dx = 0.02 m, 1.44e-4 s, 0.0072 dx). A lag of one output interval (0.02 s) is 13.3 mm behind (0.67 dx
+      at dx = 0.02 m; measured 0.167 dx at dx = 0.08 m).
     bodies: [gate]
     solvers: [reference_sph, pysph]
 # Solution functionals (validation/functionals.py), verified along the ladder (validation/solution_verification.py).

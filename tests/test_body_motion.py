@@ -112,6 +112,16 @@ def test_body_centroids_and_index_on_a_tiny_setup():
         body_index(kind, [2, 2])
 
 
+def test_the_pysph_sampler_finds_its_body_arrays():
+    from validation.adapters.pysph_adapter import body_array_sizes
+
+    # fluid (2), walls (1), a gate (3), a second body (2): the PySPH adapter's array order
+    kind = np.array([FLUID, FLUID, 1, BODY, BODY, BODY, BODY, BODY])
+    assert body_array_sizes([2, 1, 3, 2], kind) == [3, 2]
+    assert body_index(kind, body_array_sizes([2, 1, 3, 2], kind)).tolist() == [-1, -1, -1, 0, 0, 0, 1, 1]
+    assert body_array_sizes([2, 1], kind[:3]) == []
+
+
 def test_the_sampler_records_the_displacement_from_the_particles():
     from reference_solver.config import Probes
     from reference_solver.probes import ProbeSampler

@@ -436,6 +436,17 @@ def _domain_manager(case: Case) -> Any:
     )
 
 
+def body_array_sizes(sizes: list[int], kind: np.ndarray) -> list[int]:
+    """Particle counts of the body arrays, in order, among arrays of ``sizes`` particles laid end to end in
+    ``kind`` (``_particle_arrays``: the fluid, the walls, then one array per body in the setup's order).
+
+    >>> body_array_sizes([2, 1, 3, 2], np.array([0, 0, 1, 2, 2, 2, 2, 2]))
+    [3, 2]
+    """
+    starts = np.cumsum([0, *sizes])[:-1]
+    return [n for s, n in zip(starts, sizes, strict=True) if n and np.all(kind[s : s + n] == BODY)]
+
+
 class _Sampler:
     """Probes of the case at the output times: the reference solver's own ``ProbeSampler``, given every real
     PySPH particle (fluid, walls, bodies; no periodic ghosts), so that point pressures near walls and wet
@@ -451,9 +462,7 @@ class _Sampler:
 
         h = _h(case, numerics, dx)
         self.kind = kind
-        # the body arrays follow the fluid and the walls, one per body in the setup's order (_particle_arrays)
-        names = {b.name for b in case.moving_bodies}
-        self.body = body_index(kind, [_n_real(pa) for pa in arrays if pa.name in names])
+        self.body = body_index(kind, body_array_sizes([_n_real(pa) for pa in arrays], kind))
         fields, tags = self._arrays(arrays, np.zeros(_n_real(arrays[0])))
         self.sampler = ProbeSampler(
             build_probes(case),
