@@ -66,8 +66,9 @@ from validation.adapters.base import Progress, RunOutput, SolverUnavailable, par
 from validation.adapters.reference_sph import run_domain
 from validation.case import Case, Numerics
 
-ADAPTER_VERSION = "2"
-"""Version of this adapter's mapping of a case onto PySPH (part of the solver version)."""
+ADAPTER_VERSION = "3"
+"""Version of this adapter's mapping of a case onto PySPH (part of the solver version; 3: records the
+bodies' displacements)."""
 
 UNAVAILABLE = "PySPH is not installed: pip install -e .[peers]"
 
@@ -435,20 +436,33 @@ def _domain_manager(case: Case) -> Any:
     )
 
 
+def body_array_sizes(sizes: list[int], kind: np.ndarray) -> list[int]:
+    """Particle counts of the body arrays, in order, among arrays of ``sizes`` particles laid end to end in
+    ``kind`` (``_particle_arrays``: the fluid, the walls, then one array per body in the setup's order).
+
+    >>> body_array_sizes([2, 1, 3, 2], np.array([0, 0, 1, 2, 2, 2, 2, 2]))
+    [3, 2]
+    """
+    starts = np.cumsum([0, *sizes])[:-1]
+    return [n for s, n in zip(starts, sizes, strict=True) if n and np.all(kind[s : s + n] == BODY)]
+
+
 class _Sampler:
     """Probes of the case at the output times: the reference solver's own ``ProbeSampler``, given every real
     PySPH particle (fluid, walls, bodies; no periodic ghosts), so that point pressures near walls and wet
-    flags follow the same rule."""
+    flags follow the same rule, and each body's displacement is the centroid of its PySPH array's particles
+    (``reference_solver.probes.body_centroids``)."""
 
     def __init__(
         self, case: Case, numerics: Numerics, dx: float, arrays: list[Any], kind: np.ndarray
     ) -> None:
         from reference_solver.kernels import KERNEL_IDS, KERNEL_RADIUS
-        from reference_solver.probes import ProbeSampler
+        from reference_solver.probes import ProbeSampler, body_index
         from validation.adapters.reference_sph import build_probes
 
         h = _h(case, numerics, dx)
         self.kind = kind
+        self.body = body_index(kind, body_array_sizes([_n_real(pa) for pa in arrays], kind))
         fields, tags = self._arrays(arrays, np.zeros(_n_real(arrays[0])))
         self.sampler = ProbeSampler(
             build_probes(case),
@@ -470,7 +484,15 @@ class _Sampler:
 
         p = np.concatenate([fluid_p, *(_real(pa, "p") for pa in arrays[1:])])
         return probe_arrays(
-            stacked("x"), stacked("y"), stacked("u"), stacked("v"), stacked("rho"), p, stacked("m"), self.kind
+            stacked("x"),
+            stacked("y"),
+            stacked("u"),
+            stacked("v"),
+            stacked("rho"),
+            p,
+            stacked("m"),
+            self.kind,
+            self.body,
         )
 
     def sample(self, arrays: list[Any], fluid_p: np.ndarray) -> dict[str, Any]:
