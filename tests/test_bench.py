@@ -4,6 +4,7 @@ import json
 
 import validation.bench as bench
 from validation.bench import BenchOptions, dx_for_particles, run_bench, steps_to_time
+from validation.bench_profile import STAGES
 
 
 def test_dx_for_particles_fills_the_column_exactly():
@@ -31,7 +32,7 @@ def test_bench_runs_reference_alone_and_reports_pysph_unavailable(tmp_path, monk
     lines = []
     options = BenchOptions(
         sizes=(200,), repeats=1, threads=(1,), t_end=0.002, gate_cells=20, gate_t_end=0.05, out_dir=tmp_path,
-        gate_dx=0.1, gate_sph_t_end=0.002, bandwidth=False,
+        gate_dx=0.1, gate_sph_t_end=0.002, bandwidth=False, profile_size=800, profile_calls=2,
     )  # fmt: skip
     doc = run_bench(options, log=lines.append)
     assert "pysph: unavailable (PySPH is not installed: pip install -e .[peers])" in lines
@@ -69,6 +70,9 @@ def test_bench_runs_reference_alone_and_reports_pysph_unavailable(tmp_path, monk
     summary = on_disk["raw"]["summary"][0]
     assert summary["particle_steps_per_s"] > 0 and summary["pair_interactions_per_s"] > 0
     assert [g["backend"] for g in on_disk["raw"]["gate"]] == ["fipy", "numpy"]
+    assert [r["stage"] for r in on_disk["profile"]] == list(STAGES)  # the stage profile at 800 fluid
+    assert on_disk["profile_summary"]["n_fluid"] == 800 and on_disk["profile_summary"]["calls"] == 2
+    assert on_disk["tables"][-1]["title"].startswith("Profile:")
 
 
 def test_a_failing_worker_is_recorded_not_raised():
@@ -116,9 +120,16 @@ def test_the_ratios_table_with_a_mocked_peer(tmp_path, monkeypatch):
     monkeypatch.setattr(bench, "measure", _fake_measure)
     monkeypatch.setattr(bench, "solver_available", lambda name: (True, ""))
     options = BenchOptions(
-        sizes=(200,), repeats=2, threads=(1, 2), gate_cells=0, out_dir=tmp_path, bandwidth=False
+        sizes=(200,),
+        repeats=2,
+        threads=(1, 2),
+        gate_cells=0,
+        out_dir=tmp_path,
+        bandwidth=False,
+        profile_size=None,
     )
     doc = run_bench(options, log=lambda msg: None)
+    assert "profile" not in doc and "profile_summary" not in doc  # profile_size None: no profile
     rows = json.loads((tmp_path / "bench.json").read_text())["ratios"]
     assert rows == doc["ratios"]
     table = [
@@ -170,7 +181,7 @@ def test_fixed_step_sizes_scale_the_peer_to_the_reference_time_and_targets_are_r
     monkeypatch.setattr(bench, "measure", _fake_measure)
     monkeypatch.setattr(bench, "solver_available", lambda name: (True, ""))
     options = BenchOptions(sizes=(80_000,), threads=(1, 2), gate_dx=None, gate_cells=0, out_dir=tmp_path,
-                           steps=2_000, pysph_steps=100, bandwidth=False)  # fmt: skip
+                           steps=2_000, pysph_steps=100, bandwidth=False, profile_size=None)  # fmt: skip
     specs = bench.plan(options, {s: (True, "") for s in bench.SOLVERS})
     t_ref = {s["t_end"] for s in specs if s["solver"] == "reference_sph"}
     t_peer = {s["t_end"] for s in specs if s["solver"] != "reference_sph"}

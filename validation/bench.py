@@ -115,6 +115,11 @@ class BenchOptions:
     timeout_s: float = 1800.0
     bandwidth: bool = True
     """Measure the memory bandwidth (``stream_triad``) before the runs."""
+    profile_size: int | None = 20_000
+    """Fluid particles (``dx_for_particles``) of the stage profile on 1 and 2 threads
+    (``validation.bench_profile``); None: no profile."""
+    profile_calls: int = 20
+    """Timed calls per stage and thread count of the profile (median reported)."""
 
 
 # ----------------------------------------------------------------------------------------------- worker
@@ -777,6 +782,7 @@ def run_bench(options: BenchOptions, log: Any = print) -> dict[str, Any]:
     summary = summarise(raw, pairs)
     ratios = ratio_rows(summary, raw, specs, available)
     gate = gate_timing(options.gate_cells, options.gate_t_end) if options.gate_cells > 0 else []
+    profile = run_profile(options, log)
     load_after = _load()
     notes = [f"{s}: unavailable ({why})" for s, (ok, why) in available.items() if not ok]
     notes += [
@@ -806,22 +812,15 @@ def run_bench(options: BenchOptions, log: Any = print) -> dict[str, Any]:
         for r in raw
         if "error" in r
     ]
-    from validation import provenance
-
+    notes += _profile_notes(options, profile)
     doc = {
         "created": datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
-        "machine": {
-            **provenance.machine(),
-            "load_before": load_before,
-            "load_after": load_after,
-            "memory_bandwidth": bandwidth,
-            "packages": provenance.package_versions(),
-            "python_executable": platform.python_implementation(),
-        },
+        "machine": _machine(load_before, load_after, bandwidth),
         "ratios": ratios,
         "targets": target_rows(summary, ratios),
         "roofline": roofline(summary, bandwidth),
-        "tables": build_tables(summary, gate, ratios),
+        **_profile_keys(profile),
+        "tables": build_tables(summary, gate, ratios) + _profile_tables(profile),
         "figures": ["bench.png"],
         "notes": notes,
         "raw": {
@@ -836,6 +835,93 @@ def run_bench(options: BenchOptions, log: Any = print) -> dict[str, Any]:
         plot(summary, options.out_dir / "bench.png")
     else:
         doc["figures"] = []
+    write_json(doc, options.out_dir / "bench.json", default=str)
+    return doc
+
+
+def _machine(load_before: list[float], load_after: list[float], bandwidth: dict[str, float]) -> dict:
+    from validation import provenance
+
+    return {
+        **provenance.machine(),
+        "load_before": load_before,
+        "load_after": load_after,
+        "memory_bandwidth": bandwidth,
+        "packages": provenance.package_versions(),
+        "python_executable": platform.python_implementation(),
+    }
+
+
+def run_profile(options: BenchOptions, log: Any = print) -> dict[str, Any] | None:
+    """The stage profile of ``validation.bench_profile`` at ``options.profile_size`` (None when off): rows and
+    summary, or {"error": ...}."""
+    if options.profile_size is None:
+        return None
+    from validation.bench_profile import measure_profile
+
+    dx = dx_for_particles(options.profile_size)
+    log(f"profile: dam_break dx={dx:g}, stages on 1 and 2 threads, {options.profile_calls} calls each")
+    profile = measure_profile(dx, options.timeout_s, calls=options.profile_calls)
+    if "error" in profile:
+        log(f"    failed: {profile['error']}")
+    else:
+        s = profile["summary"]
+        log(
+            f"    step {s['step_threads_1_ms']:.3g} / {s['step_threads_2_ms']:.3g} ms on 1 / 2 threads: "
+            f"efficiency {s['measured_efficiency']:.2f} (stages imply {s['amdahl_efficiency']:.2f}), "
+            f"limited by {s['limiting_stage']}"
+        )
+    return profile
+
+
+def _profile_keys(profile: dict[str, Any] | None) -> dict[str, Any]:
+    """``profile`` and ``profile_summary`` of ``bench.json`` (absent without a profile; ``profile_summary``
+    holds the error when it failed)."""
+    if profile is None:
+        return {}
+    if "error" in profile:
+        return {"profile": [], "profile_summary": {"error": profile["error"]}}
+    return {"profile": profile["rows"], "profile_summary": profile["summary"]}
+
+
+def _profile_tables(profile: dict[str, Any] | None) -> list[dict[str, Any]]:
+    from validation.bench_profile import profile_table
+
+    return [profile_table(profile)] if profile is not None and "error" not in profile else []
+
+
+def _profile_notes(options: BenchOptions, profile: dict[str, Any] | None) -> list[str]:
+    if profile is None:
+        return []
+    if "error" in profile:
+        return [f"failed: profile at {options.profile_size} fluid particles: {profile['error']}"]
+    s = profile["summary"]
+    return [
+        f"profile (validation.bench_profile): each stage of a dam-break step alone at {s['particles']} "
+        f"particles after {s['steps_before']} steps, median of {s['calls']} calls per thread count, 1 and 2 "
+        f"threads alternating in one process; whole step: {s['step_batch']} steps through the step loop, "
+        f"median of {s['step_repeats']}; 2-thread efficiency measured {s['measured_efficiency']:.3f}, "
+        f"implied by the stage speed-ups {s['amdahl_efficiency']:.3f}, limited by {s['limiting_stage']} "
+        f"(with it halved perfectly {s['efficiency_if_limit_halved']:.3f}); load average {s['load_average']}"
+    ]
+
+
+def run_profile_only(options: BenchOptions, log: Any = print) -> dict[str, Any]:
+    """``sphval bench --profile-only``: the stage profile alone, written as ``bench.json`` (with ``created``,
+    ``machine``, ``profile``, ``profile_summary``, ``tables``, ``figures``, ``notes``) and returned."""
+    if options.profile_size is None:
+        options.profile_size = BenchOptions().profile_size
+    load_before = _load()
+    profile = run_profile(options, log)
+    doc = {
+        "created": datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
+        "machine": _machine(load_before, _load(), {}),
+        **_profile_keys(profile),
+        "tables": _profile_tables(profile),
+        "figures": [],
+        "notes": ["profile only (sphval bench --profile-only): no solver runs"]
+        + _profile_notes(options, profile),
+    }
     write_json(doc, options.out_dir / "bench.json", default=str)
     return doc
 

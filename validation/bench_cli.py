@@ -4,9 +4,10 @@
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
-from validation.bench import BENCH_DIR, DEFAULT_SIZES, BenchOptions, run_bench
+from validation.bench import BENCH_DIR, DEFAULT_SIZES, BenchOptions, run_bench, run_profile_only
 
 QUICK_SIZES = (20_000,)
 QUICK_STEPS = 200
@@ -32,10 +33,18 @@ def cmd_bench(args: argparse.Namespace) -> int:
         gate_dx=None if args.no_gate or args.quick else args.gate_dx,
         gate_sph_t_end=args.gate_sph_t_end,
         out_dir=Path(args.out),
+        profile_size=None if args.no_profile else args.profile_size,
+        profile_calls=args.profile_calls,
     )
     if args.threads:
         options.threads = args.threads
-    doc = run_bench(options)
+    if args.profile_only:
+        if args.no_profile:
+            print("--profile-only and --no-profile exclude each other", file=sys.stderr)
+            return 2
+        doc = run_profile_only(options)
+    else:
+        doc = run_bench(options)
     for table in doc["tables"]:
         print(f"\n{table['title']}")
         print(" | ".join(table["columns"]))
@@ -44,7 +53,8 @@ def cmd_bench(args: argparse.Namespace) -> int:
     for note in doc["notes"]:
         print(f"note: {note}")
     print(f"\nwrote {Path(args.out) / 'bench.json'}")
-    failed = any("error" in r for r in doc["raw"]["runs"])
+    failed = any("error" in r for r in doc.get("raw", {}).get("runs", []))
+    failed = failed or "error" in doc.get("profile_summary", {})
     return 1 if failed else 0
 
 
@@ -78,6 +88,22 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         "--gate-sph-t-end", type=float, default=3.0, help="physical time [s] of the SPH gate-case timing"
     )
     p.add_argument("--no-gate", action="store_true", help="skip the gate-case timings (SPH and FiPy)")
+    p.add_argument(
+        "--profile-size",
+        type=lambda v: int(float(v)),
+        default=20_000,
+        dest="profile_size",
+        help="fluid particles of the stage profile on 1 and 2 threads (default 2e4: 23,426 with the walls)",
+    )
+    p.add_argument(
+        "--profile-calls", type=int, default=20, help="timed calls per stage and thread count of the profile"
+    )
+    p.add_argument("--no-profile", action="store_true", help="skip the stage profile")
+    p.add_argument(
+        "--profile-only",
+        action="store_true",
+        help="run only the stage profile (a minute or so) and write it as bench.json",
+    )
     p.add_argument("--out", default=str(BENCH_DIR), help="output folder (default reports/bench)")
     p.set_defaults(func=cmd_bench)
     return p
