@@ -56,6 +56,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
         "validation.validate",
         "validation.nightly",
         "validation.bench",
+        "validation.bench_profile",
         "validation.resources",
         "validation.sensitivity",
     ),
