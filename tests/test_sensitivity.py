@@ -357,3 +357,25 @@ def test_an_order_cell_is_narrow_just_outside_its_band_and_a_stop_is_never_narro
     assert not order(2.0).narrow  # inside its band: failed by a rung's stop, not narrowly
     metric = Cell("tank", "x", "p", "reference_sph", 0.021, 0.02, FAIL, True, "relative_l2")
     assert not metric.is_order and metric.narrow
+
+
+def test_update_keeps_the_rows_not_rerun_with_the_commit_they_were_measured_at():
+    from validation.sensitivity import merge_matrices
+
+    old = _matrix(
+        {CONTROL: PASSING, "gravity_plus5": {"pressure": FAIL, "at_rest": PASS}, "alpha_x5": PASSING}
+    )
+    old.provenance = {"git_commit": "a" * 40}
+    new = _matrix({CONTROL: {**PASSING, "moved": PASS}, "alpha_x5": {**PASSING, "moved": FAIL}})
+    new.provenance = {"git_commit": "b" * 40}
+    merged = merge_matrices(old, new, {"tank": {}})
+    assert merged.fault_names("tank") == [CONTROL, "gravity_plus5", "alpha_x5"]
+    assert merged.run("tank", "gravity_plus5").commit == "a" * 40
+    assert merged.run("tank", "alpha_x5").commit == "b" * 40
+    assert merged.cell("tank", "alpha_x5", "moved").caught  # the new row replaced the old one whole
+    assert merged.cell("tank", "gravity_plus5", "moved") is None  # the old row never had that check
+    assert merged.summary("tank").caught == {"gravity_plus5": ["pressure"], "alpha_x5": ["moved"]}
+    assert merged.passed and merged.provenance["kept_rows_from"] == ["a" * 40]
+    text = render_markdown(merged)
+    assert "`gravity_plus5` (aaaaaaa)" in text and "kept by `--update`" in text
+    assert Matrix.from_dict(merged.to_dict()).run("tank", "gravity_plus5").commit == "a" * 40

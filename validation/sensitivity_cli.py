@@ -71,6 +71,8 @@ def cmd_sensitivity(args: argparse.Namespace) -> int:
         default_numerics={n: not non_default for n in cases},
         matrix_dx={n: args.dx if args.dx is not None else c.numerics.dx for n, c in cases.items()},
     )
+    if args.update and (out / "matrix.json").is_file():
+        matrix = sens.merge_matrices(sens.load_matrix(out), matrix, expectations)
     written = sens.write_matrix(matrix, out)
     for name in matrix.cases:
         s = matrix.summary(name)
@@ -116,6 +118,12 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         dest="orders",
         action="store_false",
         help="skip the rung runs behind the order cells (cases that assert an order of convergence)",
+    )
+    p.add_argument(
+        "--update",
+        action="store_true",
+        help="keep the rows (case, fault) of the matrix in --out that this run does not run, each with the "
+        "commit it was measured at",
     )
     p.add_argument("--allow-large", action="store_true", help=ALLOW_LARGE_HELP)
     p.set_defaults(func=cmd_sensitivity)

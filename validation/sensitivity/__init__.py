@@ -76,7 +76,15 @@ from validation.sensitivity.expectations import (
     parse_expectations,
 )
 from validation.sensitivity.files import CSV_COLUMNS, SENSITIVITY_DIR, load_matrix, write_matrix
-from validation.sensitivity.matrix import CAUGHT_VERDICTS, NARROW_MARGIN, CaseSummary, Cell, FaultRun, Matrix
+from validation.sensitivity.matrix import (
+    CAUGHT_VERDICTS,
+    NARROW_MARGIN,
+    CaseSummary,
+    Cell,
+    FaultRun,
+    Matrix,
+    merge_matrices,
+)
 from validation.sensitivity.plan import SensitivityTask, plan
 from validation.sensitivity.render import render_markdown
 from validation.sensitivity.terms import CONTROL, FAULTED_SOLVER
@@ -106,6 +114,7 @@ __all__ = [
     "execute_task",
     "failed_record",
     "lost_catches",
+    "merge_matrices",
     "load_expectations",
     "load_matrix",
     "parse_expectations",

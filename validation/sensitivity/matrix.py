@@ -72,6 +72,8 @@ class FaultRun:
     folder: str = ""
     rung: bool = False
     """A run at another rung of the default ladder, behind the order cells only."""
+    commit: str = ""
+    """The solver commit the row was measured at (the matrix's own when empty)."""
 
 
 @dataclass
@@ -236,3 +238,40 @@ def _json_cell(c: Cell) -> dict[str, Any]:
     for k in ("value", "tolerance"):
         out[k] = out[k] if math.isfinite(out[k]) else repr(out[k])  # JSON has no nan / inf
     return out
+
+
+def merge_matrices(
+    previous: Matrix, current: Matrix, expectations: Mapping[str, Mapping[str, str]]
+) -> Matrix:
+    """``current`` with the rows of ``previous`` it did not run kept (``sphval sensitivity --update``).
+
+    A row is a (case, fault) pair with its cells and runs: the rows ``current`` ran replace the previous
+    ones whole; every kept row records the commit it was measured at (``FaultRun.commit``), so that the
+    rendered matrix says which rows are older. ``expectations`` (the whole file) are re-applied to every
+    case of the merged matrix.
+    """
+    ran = {(r.case, r.fault) for r in current.runs}
+    old_commit = str(previous.provenance.get("git_commit", "?"))
+    new_commit = str(current.provenance.get("git_commit", "?"))
+    kept_runs = [
+        FaultRun(**{**asdict(r), "commit": r.commit or old_commit})
+        for r in previous.runs
+        if (r.case, r.fault) not in ran
+    ]
+    runs = [FaultRun(**{**asdict(r), "commit": r.commit or new_commit}) for r in current.runs] + kept_runs
+    cells = current.cells + [c for c in previous.cells if (c.case, c.fault) not in ran]
+    order = list(dict.fromkeys([*previous.cases, *current.cases]))
+    faults = list(dict.fromkeys(r.fault for r in [*previous.runs, *current.runs]))
+    runs.sort(key=lambda r: (order.index(r.case), faults.index(r.fault)))
+    cells.sort(key=lambda c: (order.index(c.case), faults.index(c.fault)))
+    merged = Matrix(
+        cells=cells,
+        runs=runs,
+        expectations={k: dict(v) for k, v in expectations.items() if k in order},
+        faults={**previous.faults, **current.faults},
+        provenance={
+            **current.provenance,
+            "kept_rows_from": sorted({r.commit for r in kept_runs}),
+        },
+    )
+    return merged

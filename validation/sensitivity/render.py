@@ -50,6 +50,12 @@ def render_markdown(matrix: Matrix, level: int = 1) -> str:
         + ("**The control passes and every defect is caught or expected blind.**" if matrix.passed else ""),
         "",
     ]
+    if matrix.provenance.get("kept_rows_from"):
+        kept = ", ".join(f"`{c[:7]}`" for c in matrix.provenance["kept_rows_from"])
+        lines += [
+            f"Rows of earlier matrices kept by `--update`, measured at {kept}: each case says which.",
+            "",
+        ]
     if not matrix.passed:
         lines += ["**NOT PASSED: see the control failures and unexpected blind spots below.**", ""]
     lines += [
@@ -84,6 +90,18 @@ def _case_section(matrix: Matrix, case: str, heading: str) -> list[str]:
         lines += [
             f"**CONTROL FAILS: the correct solver fails {', '.join(c.check for c in s.control_failures)}; "
             "this case's matrix measures nothing until it passes.**",
+            "",
+        ]
+    commits = sorted({r.commit for r in matrix.runs if r.case == case and r.commit})
+    if len(commits) > 1:
+        older = {
+            f: r.commit
+            for f in matrix.fault_names(case)
+            if (r := matrix.run(case, f)) is not None and r.commit != matrix.provenance.get("git_commit")
+        }
+        lines += [
+            f"*Rows measured at an earlier commit (kept by `--update`; a blank cell is a check that commit "
+            f"did not have): {', '.join(f'`{f}` ({c[:7]})' for f, c in older.items())}.*",
             "",
         ]
     lines += [
