@@ -12,12 +12,6 @@ hydrostatic_tank:
   alpha_x5: >-
     Still water: the artificial viscosity acts only on approaching pairs (v_ij . r_ij < 0; Monaghan 1992),
     which a fluid at rest does not have; larger alpha only damps the start-up transient faster.
-  pressure_one_side: >-
-    In the continuum limit the one-sided term (p_i + p_j) / rho_i^2 adds 2 p grad(rho) / rho^2 to the
-    pressure force. In still water grad(rho) = rho g / c0^2, so the error is 2 p / (rho c0^2) of gravity:
-    at most 2 g H / c0^2 = 2 % at the bed for c0 = 10 sqrt(g H), which moves the pressure profile by about
-    1 %, below the 2 % the lattice gradient error already takes (Quinlan, Basa & Lastiwka 2006). Its
-    defect, the lost momentum conservation, shows in moving water only.
   delta_sph_off: >-
     Density diffusion removes the high-frequency density noise of violent flows (Antuono, Colagrossi &
     Marrone 2012), and the Fourtakas et al. (2019) form vanishes on the hydrostatic state; water that
@@ -245,19 +239,13 @@ taylor_green:
     both metrics equal to the control's, 4.11 % and 10.36 %).
   gravity_minus5: >-
     The vortex has no gravity (g = 0), and 0.95 x 0 is 0 (measured: both metrics equal to the control's).
-  c0_div3: >-
-    c0 / 3 raises Ma from 0.1 to 0.3, an O(Ma^2) error of ~9 % in the density, but also divides the
-    artificial viscosity nu_art ~ alpha h c0 / 8 by 3 (5 % of nu at c0 = 10 m/s). Measured at dx = 0.0125:
-    velocity field 6.22 % (tolerance 7 %, control 4.11 %), decay rate 4.63 % (tolerance 18 %, control
-    10.36 %), lower even than the alpha = 0 run's 8.14 % (docs/code_verification.md, section 3.1), so more
-    than nu_art moves the rate; the cause of that part is not separated. The velocity error grows by half,
-    inside its tolerance.
   kernel_gradient_x1.05: >-
     dW/dr x 1.05 scales the pressure and viscous forces and the continuity rate alike; in nearly
     incompressible flow the pressure settles 1 / 1.05 lower and the motion follows the viscous term, which
     the factor raises by 5 %: measured velocity field 5.73 % (tolerance 7 %, control 4.11 %) and decay rate
-    16.4 % (tolerance 18 %, control 10.36 %), moved towards the tolerance but inside it. Only the asserted
-    order over a ladder, or a tolerance tighter than the coarsest rung carried down allows, could see it.
+    16.4 % (tolerance 18 %, control 10.36 %), moved towards the tolerance but inside it. Nor does the
+    asserted order see it: the factor scales the error at every rung alike, so the observed orders over the
+    ladder stay in the band (measured order cells 0.71 and 0.73 against 1 +- 0.35; the control 0.85 and 0.92).
   pressure_one_side: >-
     The one-sided term differs from the symmetric one by 2 p grad(rho) / rho^2, of relative size
     p / (rho c0^2) ~ Ma^2 / 4 = 0.25 % of the pressure force here (p ~ rho U^2 / 4); measured velocity field
