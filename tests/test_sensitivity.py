@@ -297,24 +297,27 @@ def test_sensitivity_command_refuses_an_unknown_fault(capsys):
     assert "unknown fault 'gravity_x2'" in capsys.readouterr().err
 
 
-def test_order_cells_judge_the_observed_order_over_the_ladder_with_the_fault_at_every_rung(tmp_path):
+def _coarse_tank(tmp_path):
     """A copy of the still tank with one rung fewer (ladder 0.1, 0.05) that asserts order 2 on its pressure
-    checks: the plan adds the rung runs, and the matrix gets one order cell per asserted check and fault, the
-    observed order of the same convergence row ``make validate`` computes, judged by the case's band."""
+    checks."""
     import yaml
 
-    from validation.case import CASES_DIR, load_case
-    from validation.cli import main
-    from validation.sensitivity.plan import asserted_orders
+    from validation.case import CASES_DIR
 
     data = yaml.safe_load((CASES_DIR / "hydrostatic_tank.yaml").read_text())
     data["numerics"]["dx"] = 0.05
     data["convergence"] = {"default": [0.1, 0.05]}
     case_path = tmp_path / "coarse_tank.yaml"
     case_path.write_text(yaml.safe_dump(data, sort_keys=False))
-    case = load_case(case_path)
-    assert asserted_orders(case) == ["pressure_profile", "bottom_pressure"]
+    return case_path
 
+
+def test_the_plan_adds_rung_runs_for_a_case_that_asserts_an_order(tmp_path):
+    from validation.case import load_case, resolve_case_path
+    from validation.sensitivity.plan import asserted_orders
+
+    case_path = _coarse_tank(tmp_path)
+    assert asserted_orders(load_case(case_path)) == ["pressure_profile", "bottom_pressure"]
     tasks = plan([case_path], ["gravity_plus5"])
     assert sorted((t.fault, t.dx, t.rung) for t in tasks if t.solver == "reference_sph") == [
         ("gravity_plus5", 0.05, False),
@@ -323,7 +326,17 @@ def test_order_cells_judge_the_observed_order_over_the_ladder_with_the_fault_at_
         (CONTROL, 0.1, True),
     ]
     assert all(not t.rung for t in plan([case_path], ["gravity_plus5"], orders=False))
+    assert all(not t.rung for t in plan([case_path], ["gravity_plus5"], dx=0.1))  # non-default: no ladder
+    assert not asserted_orders(load_case(resolve_case_path("dam_break")))  # its order is the FiPy model's
 
+
+@pytest.mark.slow
+def test_order_cells_judge_the_observed_order_over_the_ladder_with_the_fault_at_every_rung(tmp_path):
+    """The real command on the coarse tank: one order cell per asserted check and fault, the observed order
+    of the same convergence row ``make validate`` computes, judged by the case's band."""
+    from validation.cli import main
+
+    case_path = _coarse_tank(tmp_path)
     out = tmp_path / "sens"
     args = ["sensitivity", str(case_path), "--fault", "gravity_plus5", "--workers", "1"]
     args += ["--out", str(out), "--runs", str(tmp_path / "runs")]

@@ -61,9 +61,7 @@ def cells_for_run(
     return cells
 
 
-def order_cells(
-    case: Any, fault: str, runs: Sequence[RunRecord], study: Any, control: Mapping[str, str]
-) -> list[Cell]:
+def order_cells(case: Any, fault: str, runs: Sequence[RunRecord], study: Any) -> list[Cell]:
     """The order cells of ``fault`` on ``case`` from its runs at every rung (``runs``: the fault's own, at
     each dx of the ladder, and the peers').
 
@@ -143,7 +141,6 @@ def evaluate_matrix(
     """
     from reference_solver.faults import FAULTS
     from validation.evaluate import evaluate_case, study_provenance
-    from validation.study import Study
 
     default_numerics = dict(default_numerics or {})
     t_end = dict(t_end or {})
@@ -160,66 +157,61 @@ def evaluate_matrix(
         all_peers = [r for r in mine if r.solver != FAULTED_SOLVER]
         control: dict[str, str] = {}
         for rec in faulted:
-            study = Study(
-                cases={name: case},
-                case_paths={name: case_paths[name]},
-                runs=[rec, *peers],
-                checks=[],
-                convergence=[],
-                provenance={},
-            )
+            study = _study(case, case_paths[name], [rec, *peers])
             results = [r for r in evaluate_case(case, study.runs, study) if r.solver == FAULTED_SOLVER]
             row = cells_for_run(case, rec.fault, results, rec, control)
             ladder = [rec, *(r for r in rung_runs if r.fault == rec.fault)]
             if len(ladder) > 1:
-                ladder_study = Study(
-                    cases={name: case},
-                    case_paths={name: case_paths[name]},
-                    runs=[*ladder, *all_peers],
-                    checks=[],
-                    convergence=[],
-                    provenance={},
-                )
-                row += order_cells(case, rec.fault, ladder_study.runs, ladder_study, control)
+                ladder_study = _study(case, case_paths[name], [*ladder, *all_peers])
+                row += order_cells(case, rec.fault, ladder_study.runs, ladder_study)
             if rec.fault == CONTROL:
                 control = {c.check: c.verdict for c in row}
             cells += row
-            runs += [
-                FaultRun(
-                    case=name,
-                    fault=r.fault,
-                    solver=r.solver,
-                    dx=r.dx,
-                    t_end=float(t_end.get(name, case.t_end)),
-                    default_numerics=default_numerics.get(name, True),
-                    status=r.status,
-                    reason=r.reason,
-                    wall_time_s=r.wall_time_s,
-                    reused=r.reused,
-                    folder=r.folder,
-                    rung=True,
-                )
-                for r in ladder[1:]
-            ]
-            runs.append(
-                FaultRun(
-                    case=name,
-                    fault=rec.fault,
-                    solver=rec.solver,
-                    dx=rec.dx,
-                    t_end=float(t_end.get(name, case.t_end)),
-                    default_numerics=default_numerics.get(name, True),
-                    status=rec.status,
-                    reason=rec.reason,
-                    wall_time_s=rec.wall_time_s,
-                    reused=rec.reused,
-                    folder=rec.folder,
-                )
-            )
+            runs += [_fault_run(case, r, t_end, default_numerics, rung=True) for r in ladder[1:]]
+            runs.append(_fault_run(case, rec, t_end, default_numerics))
     return Matrix(
         cells=cells,
         runs=runs,
         expectations={k: dict(v) for k, v in expectations.items() if k in cases},
         faults={f.name: f.description for f in FAULTS.values()},
         provenance={**study_provenance(), "date": datetime.now(UTC).isoformat(timespec="seconds")},
+    )
+
+
+def _study(case: Any, path: Path, runs: list[RunRecord]) -> Any:
+    """A one-case study of ``runs`` for the evaluation layer (no checks evaluated yet)."""
+    from validation.study import Study
+
+    return Study(
+        cases={case.name: case},
+        case_paths={case.name: path},
+        runs=runs,
+        checks=[],
+        convergence=[],
+        provenance={},
+    )
+
+
+def _fault_run(
+    case: Any,
+    rec: RunRecord,
+    t_end: Mapping[str, float],
+    default_numerics: Mapping[str, bool],
+    *,
+    rung: bool = False,
+) -> FaultRun:
+    """The matrix's record of run ``rec`` of ``case`` (a rung run behind the order cells with ``rung``)."""
+    return FaultRun(
+        case=case.name,
+        fault=rec.fault,
+        solver=rec.solver,
+        dx=rec.dx,
+        t_end=float(t_end.get(case.name, case.t_end)),
+        default_numerics=default_numerics.get(case.name, True),
+        status=rec.status,
+        reason=rec.reason,
+        wall_time_s=rec.wall_time_s,
+        reused=rec.reused,
+        folder=rec.folder,
+        rung=rung,
     )
