@@ -48,7 +48,10 @@ def scheduler(tmp_path_factory: pytest.TempPathFactory):
         for k, v in os.environ.items()
         if k not in ("PYTHONPATH", "NUMBA_CACHE_DIR", "PYTEST_CURRENT_TEST")
     }
-    env.update(PYTHONPATH=str(REPO), NUMBA_CACHE_DIR=str(worker_dir / "numba_cache"))
+    # The session's compile cache when it has one (the docstring's promise; a fresh cache recompiles the
+    # whole solver in the worker, 3 to 8 minutes); a folder of the worker's own otherwise.
+    cache = os.environ.get("NUMBA_CACHE_DIR") or str(worker_dir / "numba_cache")
+    env.update(PYTHONPATH=str(REPO), NUMBA_CACHE_DIR=cache)
     env.update(NUMBA_NUM_THREADS="1", OMP_NUM_THREADS="1", OMP_WAIT_POLICY="passive")
     file = sched_dir / "scheduler.json"
     procs, logs = [], [open(sched_dir / "log", "wb"), open(worker_dir / "log", "wb")]  # noqa: SIM115
