@@ -61,9 +61,12 @@ def cells_for_run(
     return cells
 
 
-def order_cells(case: Any, fault: str, runs: Sequence[RunRecord], study: Any) -> list[Cell]:
+def order_cells(
+    case: Any, fault: str, runs: Sequence[RunRecord], study: Any, known: Sequence[CheckResult] = ()
+) -> list[Cell]:
     """The order cells of ``fault`` on ``case`` from its runs at every rung (``runs``: the fault's own, at
-    each dx of the ladder, and the peers').
+    each dx of the ladder, and the peers'). ``known``: the fault's check results already evaluated (at the
+    matrix's dx); only the other rungs are evaluated here.
 
     Each is the convergence row that ``make validate`` computes for the check (observed order, asserted
     order and band, verdict), on the faulted runs. A rung run that stopped early or failed fails the cell
@@ -82,7 +85,9 @@ def order_cells(case: Any, fault: str, runs: Sequence[RunRecord], study: Any) ->
         why = (early_stop(case, ds, rec) if ds is not None else (rec.reason or rec.status)) or ""
         if why:
             stops.append(f"dx = {rec.dx:g}: {why}")
-    results = [r for r in evaluate_case(case, list(runs), study) if r.solver == FAULTED_SOLVER]
+    done = {r.dx for r in known if r.solver == FAULTED_SOLVER}
+    rest = [r for r in runs if not (r.solver == FAULTED_SOLVER and any(math.isclose(r.dx, d) for d in done))]
+    results = [*known, *(r for r in evaluate_case(case, rest, study) if r.solver == FAULTED_SOLVER)]
     cells = []
     for row in convergence_rows(case, results):
         if row.check not in names or row.solver != FAULTED_SOLVER or row.expected_order is None:
@@ -163,7 +168,7 @@ def evaluate_matrix(
             ladder = [rec, *(r for r in rung_runs if r.fault == rec.fault)]
             if len(ladder) > 1:
                 ladder_study = _study(case, case_paths[name], [*ladder, *all_peers])
-                row += order_cells(case, rec.fault, ladder_study.runs, ladder_study)
+                row += order_cells(case, rec.fault, ladder_study.runs, ladder_study, results)
             if rec.fault == CONTROL:
                 control = {c.check: c.verdict for c in row}
             cells += row
