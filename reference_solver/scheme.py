@@ -929,7 +929,10 @@ def pairs_in_range(
     ax_i = 0.0
     ay_i = 0.0
     for k in range(begin, end):
-        j = pair_j[k] if listed else k
+        # An unsigned j: numba wraps every signed index that may be negative (a load of the array's length
+        # and a conditional add per access, 13 accesses of j per pair), and the loop kept those lengths on
+        # the stack; the values are the same to the bit.
+        j = np.uint64(pair_j[k]) if listed else np.uint64(k)
         rx = minimum_image(xi - x[j], period_x)
         ry = minimum_image(yi - y[j], period_y)
         r2 = rx * rx + ry * ry
