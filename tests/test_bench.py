@@ -72,7 +72,9 @@ def test_bench_runs_reference_alone_and_reports_pysph_unavailable(tmp_path, monk
     assert [g["backend"] for g in on_disk["raw"]["gate"]] == ["fipy", "numpy"]
     assert [r["stage"] for r in on_disk["profile"]] == list(STAGES)  # the stage profile at 800 fluid
     assert on_disk["profile_summary"]["n_fluid"] == 800 and on_disk["profile_summary"]["calls"] == 2
-    assert on_disk["tables"][-1]["title"].startswith("Profile:")
+    assert on_disk["tables"][-2]["title"].startswith("Profile:")
+    assert on_disk["tables"][-1]["title"].startswith("The rate loop's terms")
+    assert [r["variant"] for r in on_disk["profile_terms"]][0] == "as configured"
 
 
 def test_a_failing_worker_is_recorded_not_raised():

@@ -71,10 +71,51 @@ def test_the_stage_calls_are_those_of_the_evaluation():
     assert list(state.stages) == list(bench_profile.STAGES)
 
 
+def _check_terms(terms, summary):
+    assert [r["variant"] for r in terms] == [name for name, _ in bench_profile.RATE_LOOP_TERMS]
+    assert all(set(r) == set(bench_profile.TERM_KEYS) for r in terms)
+    assert all(r["particles"] == summary["particles"] and r["threads_1_ms"] > 0.0 for r in terms)
+    assert terms[0]["fraction_of_configured"] == 1.0
+    for r in terms:
+        assert math.isclose(r["ns_per_particle"], 1e6 * r["threads_1_ms"] / r["particles"], rel_tol=1e-2)
+    probe = summary["speed_probe_ns"]
+    assert len(probe) == 2 and all(math.isfinite(p) and p > 0.0 for p in probe)
+    step_ns = 1e6 * summary["step_threads_1_ms"] / summary["particles"]
+    assert math.isclose(summary["step_ns_per_particle_1_thread"], step_ns, rel_tol=1e-2)
+    assert math.isclose(summary["step_in_probe_units"], step_ns / (sum(probe) / 2), rel_tol=1e-2)
+
+
+def test_the_rate_loop_terms_switch_off_what_they_name():
+    """Each variant of the terms table is the rate loop with its term off, and only that term: from the same
+    state, no artificial viscosity changes the accelerations and leaves the density rates; no delta-SPH
+    changes the density rates and leaves the accelerations; "neither" is both changes at once."""
+    from reference_solver.layout import F_AX, F_AY, F_DRHO
+    from reference_solver.scheme import sort_particles
+
+    state = bench_profile.prepare_state(TINY_DX, warm_steps=20, n_threads=1)
+    system = state.system
+    out = {}
+    for name, change in bench_profile.RATE_LOOP_TERMS:
+        state.mid.restore()
+        sort_particles(system.fields, system.tags, system.grid, system.buffers)
+        for stage in ("eos", "wall_state"):
+            state.stages[stage][1]()
+        bench_profile._rate_loop_call(system, system.prm._replace(**change))()
+        out[name] = system.fields[[F_AX, F_AY, F_DRHO]].copy()
+    configured, no_av, no_delta, neither = (out[name] for name, _ in bench_profile.RATE_LOOP_TERMS)
+    assert np.array_equal(configured, state.end.copies[0][[F_AX, F_AY, F_DRHO]])
+    assert not np.array_equal(no_av[:2], configured[:2]) and np.array_equal(no_av[2], configured[2])
+    assert np.array_equal(no_delta[:2], configured[:2]) and not np.array_equal(no_delta[2], configured[2])
+    assert np.array_equal(neither[:2], no_av[:2]) and np.array_equal(neither[2], no_delta[2])
+
+
 def test_measure_profile_returns_every_stage_on_one_and_two_threads():
     out = bench_profile.measure_profile(TINY_DX, 600.0, **TINY)
     assert "error" not in out, out.get("error")
     _check_profile(out["rows"], out["summary"])
+    _check_terms(out["terms"], out["summary"])
+    terms = bench_profile.terms_table(out)
+    assert len(terms["rows"]) == len(bench_profile.RATE_LOOP_TERMS) and len(terms["columns"]) == 4
     table = bench_profile.profile_table(out)
     assert len(table["rows"]) == len(bench_profile.STAGES) + 2 and len(table["columns"]) == 6
 
@@ -91,7 +132,10 @@ def test_bench_profile_only_writes_the_profile(tmp_path):
                  "--out", str(tmp_path)])  # fmt: skip
     assert code == 0
     doc = json.loads((tmp_path / "bench.json").read_text())
-    assert set(doc) == {"created", "machine", "profile", "profile_summary", "tables", "figures", "notes"}
+    keys = {"created", "machine", "profile", "profile_summary", "profile_terms", "tables", "figures", "notes"}
+    assert set(doc) == keys
+    _check_terms(doc["profile_terms"], doc["profile_summary"])
+    assert doc["tables"][1]["title"].startswith("The rate loop's terms")
     rows, summary = doc["profile"], doc["profile_summary"]
     assert summary["calls"] == 3 and summary["dx"] == TINY_DX and summary["n_fluid"] == n_fluid
     assert [r["stage"] for r in rows] == list(bench_profile.STAGES)

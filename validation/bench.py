@@ -881,13 +881,19 @@ def _profile_keys(profile: dict[str, Any] | None) -> dict[str, Any]:
         return {}
     if "error" in profile:
         return {"profile": [], "profile_summary": {"error": profile["error"]}}
-    return {"profile": profile["rows"], "profile_summary": profile["summary"]}
+    return {
+        "profile": profile["rows"],
+        "profile_summary": profile["summary"],
+        "profile_terms": profile["terms"],
+    }
 
 
 def _profile_tables(profile: dict[str, Any] | None) -> list[dict[str, Any]]:
-    from validation.bench_profile import profile_table
+    from validation.bench_profile import profile_table, terms_table
 
-    return [profile_table(profile)] if profile is not None and "error" not in profile else []
+    if profile is None or "error" in profile:
+        return []
+    return [profile_table(profile), terms_table(profile)]
 
 
 def _profile_notes(options: BenchOptions, profile: dict[str, Any] | None) -> list[str]:
@@ -902,7 +908,11 @@ def _profile_notes(options: BenchOptions, profile: dict[str, Any] | None) -> lis
         f"threads alternating in one process; whole step: {s['step_batch']} steps through the step loop, "
         f"median of {s['step_repeats']}; 2-thread efficiency measured {s['measured_efficiency']:.3f}, "
         f"implied by the stage speed-ups {s['amdahl_efficiency']:.3f}, limited by {s['limiting_stage']} "
-        f"(with it halved perfectly {s['efficiency_if_limit_halved']:.3f}); load average {s['load_average']}"
+        f"(with it halved perfectly {s['efficiency_if_limit_halved']:.3f}); load average {s['load_average']}",
+        f"machine speed at the profile (validation.bench_profile.speed_probe, before and after): "
+        f"{s['speed_probe_ns'][0]:g} and {s['speed_probe_ns'][1]:g} ns per probe iteration; the one-thread "
+        f"step, {s['step_ns_per_particle_1_thread']:g} ns per particle, is {s['step_in_probe_units']:g} "
+        f"probe iterations: compare profiles taken at other times in these units",
     ]
 
 

@@ -75,6 +75,22 @@ STAGES = (
 ROW_KEYS = ("stage", "particles", "calls_per_step", "threads_1_ms", "threads_2_ms", "speedup", "share")
 """Keys of a ``profile`` row of ``bench.json`` (docs/bench.md, "Profile")."""
 
+RATE_LOOP_TERMS = (
+    ("as configured", {}),
+    ("no artificial viscosity", {"alpha": 0.0, "beta": 0.0}),
+    ("no delta-SPH", {"delta_id": 0}),
+    ("neither", {"alpha": 0.0, "beta": 0.0, "delta_id": 0}),
+)
+"""The rate loop's variants of :func:`rate_loop_terms`: (name, the ``SchemeParams`` fields replaced). What a
+term costs is the difference to "as configured"; "neither" leaves the kernel gradient, continuity and
+pressure terms and the loop that visits the pairs. ``delta_id`` 0 is ``options.DELTA_NONE``."""
+
+TERM_KEYS = ("variant", "particles", "threads_1_ms", "ns_per_particle", "fraction_of_configured")
+"""Keys of a ``profile_terms`` row of ``bench.json``."""
+
+PROBE_ITERATIONS = 2_000_000
+"""Iterations of :func:`speed_probe`'s loop."""
+
 
 def _median_ms(times: list[float]) -> float:
     return 1e3 * float(statistics.median(times))
@@ -137,9 +153,6 @@ def _stage_calls(system: Any, dt: float) -> dict[str, tuple[str, Callable[[], An
         F_AUX_VX,
         F_AX,
         F_AY,
-        F_DRHO,
-        F_L11,
-        F_L22,
         F_MASS,
         F_P,
         F_P_RHO2,
@@ -150,14 +163,12 @@ def _stage_calls(system: Any, dt: float) -> dict[str, tuple[str, Callable[[], An
         F_X_SORT,
         F_Y,
         F_Y_SORT,
-        T_BODY,
         T_KIND,
     )
     from reference_solver.neighbours import max_drift2
-    from reference_solver.scheme import adami_wall_state, compute_rates, equation_of_state, sort_particles
+    from reference_solver.scheme import adami_wall_state, equation_of_state, sort_particles
 
-    f, tags, grid, buf, prm, faces = (system.fields, system.tags, system.grid, system.buffers, system.prm,
-                                      system.faces)  # fmt: skip
+    f, tags, grid, buf, prm = system.fields, system.tags, system.grid, system.buffers, system.prm
     kind = tags[T_KIND]
     v, rho = F_AUX_VX, F_AUX_RHO
 
@@ -169,12 +180,6 @@ def _stage_calls(system: Any, dt: float) -> dict[str, tuple[str, Callable[[], An
         adami_wall_state(f[F_X], f[F_Y], f[v], f[v + 1], f[rho], f[F_P], f[F_P_RHO2], f[F_MASS], f[F_VOLUME],
                          f[F_AX], f[F_AY], f[F_WVX], f[F_WVY], kind, buf.cell_start, grid, prm)  # fmt: skip
 
-    def rate_loop() -> None:
-        compute_rates(f[F_X], f[F_Y], f[v], f[v + 1], f[rho], f[F_P_RHO2], f[F_MASS], f[F_WVX], f[F_WVY],
-                      kind, f[F_L11 : F_L22 + 1], f[F_X_SORT], f[F_Y_SORT], buf.cell_start, buf.stripes,
-                      buf.n_stripes[0], buf.n_stripes[2] == 1, buf.pair_j, buf.n_pairs, grid, prm, f[F_AX],
-                      f[F_AY], f[F_DRHO], tags[T_BODY], faces)  # fmt: skip
-
     return {
         "speed_limit": ("end", lambda: max_speed_and_acceleration(f, kind)),
         "kick_drift": ("start", lambda: kick_drift(f, kind, dt, False, prm.rho0)),
@@ -185,9 +190,104 @@ def _stage_calls(system: Any, dt: float) -> dict[str, tuple[str, Callable[[], An
         "resort": ("mid", resort),
         "eos": ("mid", lambda: equation_of_state(kind, f[rho], f[F_P], f[F_P_RHO2], prm)),
         "wall_state": ("mid", wall_state),
-        "rate_loop": ("mid", rate_loop),
+        "rate_loop": ("mid", _rate_loop_call(system, prm)),
         "final_kick": ("end", lambda: final_kick(f, kind, dt, False, prm.rho0)),
     }
+
+
+def _rate_loop_call(system: Any, prm: Any) -> Callable[[], None]:
+    """``scheme.compute_rates`` with the arguments ``scheme.evaluate_rates`` gives it in the symplectic step
+    (rates at v*, rho*), and the scheme constants ``prm``."""
+    from reference_solver.layout import (
+        F_AUX_RHO,
+        F_AUX_VX,
+        F_AX,
+        F_AY,
+        F_DRHO,
+        F_L11,
+        F_L22,
+        F_MASS,
+        F_P_RHO2,
+        F_WVX,
+        F_WVY,
+        F_X,
+        F_X_SORT,
+        F_Y,
+        F_Y_SORT,
+        T_BODY,
+        T_KIND,
+    )
+    from reference_solver.scheme import compute_rates
+
+    f, tags, grid, buf, faces = system.fields, system.tags, system.grid, system.buffers, system.faces
+    v, rho = F_AUX_VX, F_AUX_RHO
+
+    def rate_loop() -> None:
+        compute_rates(f[F_X], f[F_Y], f[v], f[v + 1], f[rho], f[F_P_RHO2], f[F_MASS], f[F_WVX], f[F_WVY],
+                      tags[T_KIND], f[F_L11 : F_L22 + 1], f[F_X_SORT], f[F_Y_SORT], buf.cell_start,
+                      buf.stripes, buf.n_stripes[0], buf.n_stripes[2] == 1, buf.pair_j, buf.n_pairs, grid,
+                      prm, f[F_AX], f[F_AY], f[F_DRHO], tags[T_BODY], faces)  # fmt: skip
+
+    return rate_loop
+
+
+def rate_loop_terms(state: ProfileState, calls: int) -> list[dict[str, Any]]:
+    """The rate loop on one thread with each variant of :data:`RATE_LOOP_TERMS`, from the mid-step state of
+    ``state``: the median of ``calls`` calls per variant, the variants alternating call by call after one
+    untimed call each (the first compiles a variant's constants: they are values, not types, so nothing
+    recompiles). Returns the ``profile_terms`` rows (:data:`TERM_KEYS`)."""
+    import numba
+
+    system = state.system
+    numba.set_num_threads(1)
+    jobs = {name: _rate_loop_call(system, system.prm._replace(**change)) for name, change in RATE_LOOP_TERMS}
+    restore = state.restore["mid"]
+    for job in jobs.values():
+        _timed(job, restore, None)
+    times: dict[str, list[float]] = {name: [] for name in jobs}
+    for k in range(calls):
+        for name in list(jobs) if k % 2 == 0 else list(jobs)[::-1]:
+            times[name].append(_timed(jobs[name], restore, None))
+    restore()
+    numba.set_num_threads(max(THREADS))
+    n = int(system.fields.shape[1])
+    ms = {name: _median_ms(v) for name, v in times.items()}
+    configured = ms[RATE_LOOP_TERMS[0][0]]
+    return [
+        {
+            "variant": name,
+            "particles": n,
+            "threads_1_ms": _ms(ms[name]),
+            "ns_per_particle": round(1e6 * ms[name] / n, 1),
+            "fraction_of_configured": round(ms[name] / configured, 4),
+        }
+        for name in jobs
+    ]
+
+
+def speed_probe(iterations: int = PROBE_ITERATIONS, repeats: int = 5) -> float:
+    """The machine's speed at this minute: ns per iteration of a compiled one-thread loop of the pair loop's
+    kind of arithmetic (a square root, two divisions and a few multiply-adds, independent from one iteration
+    to the next), the best of ``repeats``. On this project's 2-core machine the same code's step time moved
+    by 3x within an hour; a profile's timings divided by the probe taken beside them can be compared across
+    runs, where raw milliseconds cannot."""
+    from numba import njit
+
+    @njit
+    def probe(n: int) -> float:
+        total = 0.0
+        for i in range(n):
+            r = math.sqrt(1.0 + 1e-7 * i)
+            total += (0.5 * r - 1.5) / (r + 2.0) + 1.0 / (r * r + 0.01)
+        return total
+
+    probe(16)
+    best = math.inf
+    for _ in range(repeats):
+        start = time.perf_counter()
+        probe(iterations)
+        best = min(best, time.perf_counter() - start)
+    return round(1e9 * best / iterations, 3)
 
 
 def _evaluation(system: Any) -> None:
@@ -287,6 +387,7 @@ def profile_stages(
 
     if max(THREADS) > numba.config.NUMBA_NUM_THREADS:
         raise ValueError(f"the profile needs NUMBA_NUM_THREADS >= {max(THREADS)}")
+    probe_before = speed_probe()
     state = prepare_state(dx, warm_steps, max(THREADS))
     system, t, step, start, mid = state.system, state.t, state.step, state.start, state.mid
     sorts_before = state.sorts
@@ -327,11 +428,22 @@ def profile_stages(
             if status != STATUS_LOG_FULL:
                 raise RuntimeError(f"the dam break stopped with status {status} in the whole-step timing")
     numba.set_num_threads(max(THREADS))
+    terms = rate_loop_terms(state, calls)
     ms = {key: _median_ms(v) for key, v in times.items()}
     step_ms = {n: _median_ms(step_s[n]) for n in THREADS}
-    return _assemble(ms, step_ms, sorts / step_batch, system, dx, t, step, sorts_before,
-                     {"warm_steps": warm_steps, "calls": calls, "step_batch": step_batch,
-                      "step_repeats": step_repeats})  # fmt: skip
+    out = _assemble(ms, step_ms, sorts / step_batch, system, dx, t, step, sorts_before,
+                    {"warm_steps": warm_steps, "calls": calls, "step_batch": step_batch,
+                     "step_repeats": step_repeats})  # fmt: skip
+    probe = [probe_before, speed_probe()]
+    n = out["summary"]["particles"]
+    step_ns = 1e6 * out["summary"]["step_threads_1_ms"] / n
+    out["summary"].update(
+        speed_probe_ns=probe,
+        step_ns_per_particle_1_thread=round(step_ns, 1),
+        step_in_probe_units=round(step_ns / statistics.mean(probe), 2),
+    )
+    out["terms"] = terms
+    return out
 
 
 def _assemble(
@@ -452,6 +564,20 @@ def profile_table(profile: dict[str, Any]) -> dict[str, Any]:
             "speed-up",
             "share of the 1-thread step",
         ],  # fmt: skip
+        "rows": rows,
+    }
+
+
+def terms_table(profile: dict[str, Any]) -> dict[str, Any]:
+    """The rate loop's terms (``profile_terms``) as a titled table of ``bench.json``'s ``tables``."""
+    rows = [
+        [r["variant"], r["threads_1_ms"], r["ns_per_particle"], f"{100 * r['fraction_of_configured']:.0f} %"]
+        for r in profile["terms"]
+    ]
+    particles = profile["terms"][0]["particles"]
+    return {
+        "title": f"The rate loop's terms: one thread, {particles} particles, one state, each variant alone",
+        "columns": ["rate loop", "1 thread [ms]", "ns per particle", "of the configured loop"],
         "rows": rows,
     }
 
