@@ -198,35 +198,18 @@ def _stage_calls(system: Any, dt: float) -> dict[str, tuple[str, Callable[[], An
 def _rate_loop_call(system: Any, prm: Any) -> Callable[[], None]:
     """``scheme.compute_rates`` with the arguments ``scheme.evaluate_rates`` gives it in the symplectic step
     (rates at v*, rho*), and the scheme constants ``prm``."""
-    from reference_solver.layout import (
-        F_AUX_RHO,
-        F_AUX_VX,
-        F_AX,
-        F_AY,
-        F_DRHO,
-        F_L11,
-        F_L22,
-        F_MASS,
-        F_P_RHO2,
-        F_WVX,
-        F_WVY,
-        F_X,
-        F_X_SORT,
-        F_Y,
-        F_Y_SORT,
-        T_BODY,
-        T_KIND,
-    )
+    from reference_solver import layout as la
     from reference_solver.scheme import compute_rates
 
     f, tags, grid, buf, faces = system.fields, system.tags, system.grid, system.buffers, system.faces
-    v, rho = F_AUX_VX, F_AUX_RHO
+    v, rho = la.F_AUX_VX, la.F_AUX_RHO
 
     def rate_loop() -> None:
-        compute_rates(f[F_X], f[F_Y], f[v], f[v + 1], f[rho], f[F_P_RHO2], f[F_MASS], f[F_WVX], f[F_WVY],
-                      tags[T_KIND], f[F_L11 : F_L22 + 1], f[F_X_SORT], f[F_Y_SORT], buf.cell_start,
-                      buf.stripes, buf.n_stripes[0], buf.n_stripes[2] == 1, buf.pair_j, buf.n_pairs, grid,
-                      prm, f[F_AX], f[F_AY], f[F_DRHO], tags[T_BODY], faces)  # fmt: skip
+        compute_rates(f[la.F_X], f[la.F_Y], f[v], f[v + 1], f[rho], f[la.F_P_RHO2], f[la.F_MASS],
+                      f[la.F_WVX], f[la.F_WVY], tags[la.T_KIND], f[la.F_L11 : la.F_L22 + 1], f[la.F_X_SORT],
+                      f[la.F_Y_SORT], buf.cell_start, buf.stripes, buf.n_stripes[0], buf.n_stripes[2] == 1,
+                      buf.pair_j, buf.n_pairs, grid, prm, f[la.F_AX], f[la.F_AY], f[la.F_DRHO],
+                      tags[la.T_BODY], faces)  # fmt: skip
 
     return rate_loop
 
