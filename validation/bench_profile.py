@@ -39,6 +39,10 @@ applied stage by stage: sum t_1,s / (2 sum t_2,s)); the stage that limits is the
 time against a perfect halving (t_2,s - t_1,s / 2 per step), with the efficiency the stages would imply if
 it alone halved perfectly.
 
+Two more figures locate the limit: the rate loop on one thread with each optional term switched off
+(:func:`rate_loop_terms`, ``profile_terms`` of ``bench.json``), and the machine's speed before and after the
+profile (:func:`speed_probe`), in whose units profiles taken at different times compare.
+
 The profile needs two numba threads: :func:`measure_profile` runs :func:`profile_stages` in a fresh
 subprocess with ``NUMBA_NUM_THREADS=2`` (``python -m validation.bench_profile JSON``).
 """
