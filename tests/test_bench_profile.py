@@ -90,8 +90,10 @@ def test_the_rate_loop_terms_switch_off_what_they_name():
     state, no artificial viscosity changes the accelerations and leaves the density rates; no delta-SPH
     changes the density rates and leaves the accelerations; "neither" is both changes at once."""
     from reference_solver.layout import F_AX, F_AY, F_DRHO
+    from reference_solver.options import DELTA_NONE
     from reference_solver.scheme import sort_particles
 
+    assert dict(bench_profile.RATE_LOOP_TERMS)["no delta-SPH"]["delta_id"] == DELTA_NONE
     state = bench_profile.prepare_state(TINY_DX, warm_steps=20, n_threads=1)
     system = state.system
     out = {}

@@ -49,6 +49,7 @@ subprocess with ``NUMBA_NUM_THREADS=2`` (``python -m validation.bench_profile JS
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import os
@@ -252,12 +253,9 @@ def rate_loop_terms(state: ProfileState, calls: int) -> list[dict[str, Any]]:
     ]
 
 
-def speed_probe(iterations: int = PROBE_ITERATIONS, repeats: int = 5) -> float:
-    """The machine's speed at this minute: ns per iteration of a compiled one-thread loop of the pair loop's
-    kind of arithmetic (a square root, two divisions and a few multiply-adds, independent from one iteration
-    to the next), the best of ``repeats``. On this project's 2-core machine the same code's step time moved
-    by 3x within an hour; a profile's timings divided by the probe taken beside them can be compared across
-    runs, where raw milliseconds cannot."""
+@functools.cache
+def _probe_loop() -> Callable[[int], float]:
+    """:func:`speed_probe`'s compiled loop, compiled once per process (the profile probes twice)."""
     from numba import njit
 
     @njit
@@ -268,6 +266,16 @@ def speed_probe(iterations: int = PROBE_ITERATIONS, repeats: int = 5) -> float:
             total += (0.5 * r - 1.5) / (r + 2.0) + 1.0 / (r * r + 0.01)
         return total
 
+    return probe
+
+
+def speed_probe(iterations: int = PROBE_ITERATIONS, repeats: int = 5) -> float:
+    """The machine's speed at this minute: ns per iteration of a compiled one-thread loop of the pair loop's
+    kind of arithmetic (a square root, two divisions and a few multiply-adds, independent from one iteration
+    to the next), the best of ``repeats``. On this project's 2-core machine the same code's step time moved
+    by 3x within an hour; a profile's timings divided by the probe taken beside them can be compared across
+    runs, where raw milliseconds cannot."""
+    probe = _probe_loop()
     probe(16)
     best = math.inf
     for _ in range(repeats):
