@@ -29,9 +29,12 @@ venv: $(STAMP)
 validate: $(STAMP)
 	$(BIN)/sphval validate
 
+# Test processes: one per core (pytest-xdist), a test file to a process, so that a file's module fixtures run once.
+TEST_WORKERS ?= auto
+
 ## The default test tier (unit tests, doctests, smoke runs of every case); slow tests are deselected.
 test: $(STAMP)
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n $(TEST_WORKERS) --dist loadfile
 
 ## The smoke tier: every case with every available solver for a few steps at its coarsest resolution.
 test-smoke: $(STAMP)

@@ -196,19 +196,18 @@ def pairs_in_range(
             p_rho2_i = p_rho2[i]
             if variant.thin and not fluid_j and kind[j] != WALL:
                 p_rho2_i = max(p_rho2_i, prm.body_p_rho2_floor)
-            d_i, d_j, dvx_i, dvy_i, dvx_j, dvy_j = pair_rates(
-                variant, rx, ry, r2, vx[i] - vx[j], vy[i] - vy[j], ux, uy, rho[i], rho_j, p_rho2_i, p_rho2_j,
-                mass[i], m_j, fluid_j, prm, c11, c12, c21, c22,
-            )  # fmt: skip
-            drho_i += d_i
-            ax_i += dvx_i
-            ay_i += dvy_i
-            if fluid_j:
-                ax[j] += dvx_j
-                ay[j] += dvy_j
-                drho[j] += d_j
-            elif variant.dynamic:
-                drho[j] += d_j
+            # the pair from the fluid i: a = i, b = j
+            rx_ab = rx
+            ry_ab = ry
+            vx_ab = vx[i] - vx[j]
+            vy_ab = vy[i] - vy[j]
+            rho_a = rho[i]
+            rho_b = rho_j
+            p_rho2_a = p_rho2_i
+            p_rho2_b = p_rho2_j
+            m_a = mass[i]
+            m_b = m_j
+            fluid_b = fluid_j
         elif fluid_j:  # i a wall or body particle: pair_rates sees the pair from the fluid j, r_ji = -r_ij
             rho_i = rho[i]
             p_rho2_i = p_rho2[i]
@@ -248,15 +247,41 @@ def pairs_in_range(
                     ax[j] += dvx
                     ay[j] += dvy
                     drho[j] += d
-            d_j, d_i, dvx_j, dvy_j, _, _ = pair_rates(
-                variant, -rx, -ry, r2, vx[j] - vx[i], vy[j] - vy[i], ux, uy, rho[j], rho_i, p_rho2_j,
-                p_rho2_i, mass[j], m_i, False, prm, c11, c12, c21, c22,
-            )  # fmt: skip
-            ax[j] += dvx_j
-            ay[j] += dvy_j
-            drho[j] += d_j
+            # the pair from the fluid j: a = j, b = i
+            rx_ab = -rx
+            ry_ab = -ry
+            vx_ab = vx[j] - vx[i]
+            vy_ab = vy[j] - vy[i]
+            rho_a = rho[j]
+            rho_b = rho_i
+            p_rho2_a = p_rho2_j
+            p_rho2_b = p_rho2_i
+            m_a = mass[j]
+            m_b = m_i
+            fluid_b = False
+        else:  # two wall or body particles
+            continue
+        # One evaluation of the pair terms for both orientations: one copy of pair_rates for the compiler.
+        d_a, d_b, dvx_a, dvy_a, dvx_b, dvy_b = pair_rates(
+            variant, rx_ab, ry_ab, r2, vx_ab, vy_ab, ux, uy, rho_a, rho_b, p_rho2_a, p_rho2_b, m_a, m_b,
+            fluid_b, prm, c11, c12, c21, c22,
+        )  # fmt: skip
+        if fluid_i:
+            drho_i += d_a
+            ax_i += dvx_a
+            ay_i += dvy_a
+            if fluid_j:
+                ax[j] += dvx_b
+                ay[j] += dvy_b
+                drho[j] += d_b
+            elif variant.dynamic:
+                drho[j] += d_b
+        else:
+            ax[j] += dvx_a
+            ay[j] += dvy_a
+            drho[j] += d_a
             if variant.dynamic:
-                drho_i += d_i
+                drho_i += d_b
     return drho_i, ax_i, ay_i
 
 
@@ -341,29 +366,26 @@ def compute_rates(
                         ay[i] = by
                     drho[i] = 0.0
             for i in range(cell_start[stripes[stripe] * ncy], cell_start[stripes[stripe + 1] * ncy]):
-                if listed:
+                if listed:  # one slice, i's pair list
                     base = i * PAIRS_PER_PARTICLE
-                    d_i, ax_i, ay_i = pairs_in_range(
-                        variant, i, base, base + n_pairs[i], True, pair_j, x, y, vx, vy, rho, p_rho2, mass,
-                        wvx, wvy, kind, lmat, prm, grid.period_x, grid.period_y, ax, ay, drho, body, faces,
-                    )  # fmt: skip
+                    slices = (base, base + n_pairs[i], 0, 0, 0, 0, 0, 0)
                 else:
                     cx, cy = cell_coords(x_sort[i], y_sort[i], grid)
                     slices = half_stencil(cell_start, i, cx, cy, grid)
-                    d_i = 0.0
-                    ax_i = 0.0
-                    ay_i = 0.0
-                    for part in range(4):
-                        begin = slices[2 * part]
-                        end = slices[2 * part + 1]
-                        if begin < end:
-                            d, dvx, dvy = pairs_in_range(
-                                variant, i, begin, end, False, pair_j, x, y, vx, vy, rho, p_rho2, mass, wvx,
-                                wvy, kind, lmat, prm, grid.period_x, grid.period_y, ax, ay, drho, body, faces,
-                            )  # fmt: skip
-                            d_i += d
-                            ax_i += dvx
-                            ay_i += dvy
+                d_i = 0.0
+                ax_i = 0.0
+                ay_i = 0.0
+                for part in range(4):
+                    begin = slices[2 * part]
+                    end = slices[2 * part + 1]
+                    if begin < end:
+                        d, dvx, dvy = pairs_in_range(
+                            variant, i, begin, end, listed, pair_j, x, y, vx, vy, rho, p_rho2, mass, wvx,
+                            wvy, kind, lmat, prm, grid.period_x, grid.period_y, ax, ay, drho, body, faces,
+                        )  # fmt: skip
+                        d_i += d
+                        ax_i += dvx
+                        ay_i += dvy
                 drho[i] += d_i
                 if kind[i] == FLUID:
                     ax[i] += ax_i
