@@ -114,7 +114,10 @@ def pairs_in_range(
     after it rounded the gate's lower edge at 6 m/s) was drawn into and through the 3 cm gate of
     ``gate_transfer`` (dx = 0.02 m, one thread, t = 2.37 s): body particles behind it pull it on, where a
     wall R thick has deeper layers that push it back. Fixed walls keep the unclipped pair, which the
-    exact-solution cases measure."""
+    exact-solution cases measure.
+
+    A pair is seen from its fluid particle, a (i, or j when i is a wall or body particle), and its terms
+    are evaluated by one call of ``pair_rates``: the compiler inlines the pair terms once per variant."""
     h = prm.h
     r2_max = (variant.kernel_radius * h) ** 2
     r2_min = 1e-12 * h * h

@@ -122,7 +122,7 @@ def _run(tiny: Path, tmp_path: Path, client, day: int, variants=None, report=Fal
         variants=variants or TWO_VARIANTS,
         ladder="default",
         client=client,
-        timeout_s=120.0,
+        timeout_s=600.0,  # a limit, not a speed target: a cold child process compiles the solver
         write_report=report,
         echo=lambda msg: None,
         now=night(day),

@@ -218,11 +218,17 @@ def test_a_fault_is_refused_for_a_solver_that_takes_none(tiny_case, tmp_path):
 # --------------------------------------------------------------------------------- plan, expectations
 
 
-def test_plan_always_runs_the_control_and_the_peers_unfaulted():
+@pytest.mark.parametrize("pysph_here", [False, True])
+def test_plan_always_runs_the_control_and_the_peers_unfaulted(monkeypatch, pysph_here):
+    """The installed peers run unfaulted beside the control, whether PySPH is installed here or not (it is
+    after ``make bench``)."""
     from validation.case import resolve_case_path
+    from validation.solvers import ADAPTERS
 
+    monkeypatch.setattr(ADAPTERS["pysph"], "available", lambda: (pysph_here, "as the test says"))
     tasks = plan([resolve_case_path("dam_break")], ["gravity_plus5"])
     assert [(t.solver, t.fault) for t in tasks] == [
+        *([("pysph", CONTROL)] if pysph_here else []),
         ("swe_fipy", CONTROL),
         ("reference_sph", CONTROL),
         ("reference_sph", "gravity_plus5"),
