@@ -200,17 +200,9 @@ def pairs_in_range(
             if variant.thin and not fluid_j and kind[j] != WALL:
                 p_rho2_i = max(p_rho2_i, prm.body_p_rho2_floor)
             # the pair from the fluid i: a = i, b = j
-            rx_ab = rx
-            ry_ab = ry
-            vx_ab = vx[i] - vx[j]
-            vy_ab = vy[i] - vy[j]
-            rho_a = rho[i]
-            rho_b = rho_j
-            p_rho2_a = p_rho2_i
-            p_rho2_b = p_rho2_j
-            m_a = mass[i]
-            m_b = m_j
-            fluid_b = fluid_j
+            rx_ab, ry_ab, vx_ab, vy_ab = rx, ry, vx[i] - vx[j], vy[i] - vy[j]
+            rho_a, rho_b, p_rho2_a, p_rho2_b = rho[i], rho_j, p_rho2_i, p_rho2_j
+            m_a, m_b, fluid_b = mass[i], m_j, fluid_j
         elif fluid_j:  # i a wall or body particle: pair_rates sees the pair from the fluid j, r_ji = -r_ij
             rho_i = rho[i]
             p_rho2_i = p_rho2[i]
@@ -251,17 +243,9 @@ def pairs_in_range(
                     ay[j] += dvy
                     drho[j] += d
             # the pair from the fluid j: a = j, b = i
-            rx_ab = -rx
-            ry_ab = -ry
-            vx_ab = vx[j] - vx[i]
-            vy_ab = vy[j] - vy[i]
-            rho_a = rho[j]
-            rho_b = rho_i
-            p_rho2_a = p_rho2_j
-            p_rho2_b = p_rho2_i
-            m_a = mass[j]
-            m_b = m_i
-            fluid_b = False
+            rx_ab, ry_ab, vx_ab, vy_ab = -rx, -ry, vx[j] - vx[i], vy[j] - vy[i]
+            rho_a, rho_b, p_rho2_a, p_rho2_b = rho[j], rho_i, p_rho2_j, p_rho2_i
+            m_a, m_b, fluid_b = mass[j], m_i, False
         else:  # two wall or body particles
             continue
         # One evaluation of the pair terms for both orientations: one copy of pair_rates for the compiler.
