@@ -123,20 +123,9 @@ def validate(
     runs: list[RunRecord] = []
     for k, planned in enumerate(plan, start=1):
         name, solver, dx = planned.case_name, planned.solver, planned.dx
-        label = f"[{k}/{len(plan)}] {name} {solver} dx={dx:g}"
         if run:
-            rec = run_case(
-                planned.case_path,
-                solver,
-                dx=dx,
-                t_end=planned.t_end,
-                root=root,
-                force=force,
-                progress=progress(label) if progress is not None else None,
-                case=planned.case,
-            )
-            state = "reused" if rec.reused else rec.status
-            print(f"{label}: {state} ({rec.reason}) {rec.wall_time_s:.1f} s", file=sys.stderr)
+            label = f"[{k}/{len(plan)}] {name} {solver} dx={dx:g}"
+            rec = run_planned(planned, root, label, force=force, progress=progress)
         else:
             rec = read_record(planned.folder(root)) or _not_run(name, solver, dx, root)
         runs.append(rec)
@@ -175,6 +164,33 @@ def validate(
     return study
 
 
+def run_planned(
+    planned: PlannedRun,
+    root: Path,
+    label: str,
+    *,
+    force: bool = False,
+    progress: ProgressFactory | None = None,
+) -> RunRecord:
+    """Run (or reuse) one planned run under ``root`` (:func:`validation.runs.store.run_case` with the plan's
+    spacing, end time, variant and overrides) and print one line: ``label``, its state, reason and time."""
+    rec = run_case(
+        planned.case_path,
+        planned.solver,
+        dx=planned.dx,
+        t_end=planned.t_end,
+        variant=planned.variant,
+        overrides=dict(planned.overrides),
+        root=root,
+        force=force,
+        progress=progress(label) if progress is not None else None,
+        case=planned.case,
+    )
+    state = "reused" if rec.reused else rec.status
+    print(f"{label}: {state} ({rec.reason}) {rec.wall_time_s:.1f} s", file=sys.stderr)
+    return rec
+
+
 def ensemble_members(
     cases: Sequence[CaseFile],
     ladder: str,
@@ -191,21 +207,9 @@ def ensemble_members(
     planned = member_runs(cases, ladder, solvers)
     for k, member in enumerate(planned, start=1):
         name, dx, variant = member.case_name, member.dx, member.variant
-        label = f"[ensemble {k}/{len(planned)}] {name} {member.solver} dx={dx:g}"
         if run:
-            rec = run_case(
-                member.case_path,
-                member.solver,
-                dx=dx,
-                variant=variant,
-                overrides=dict(member.overrides),
-                root=root,
-                force=force,
-                progress=progress(label) if progress is not None else None,
-                case=member.case,
-            )
-            state = "reused" if rec.reused else rec.status
-            print(f"{label}: {state} ({rec.reason}) {rec.wall_time_s:.1f} s", file=sys.stderr)
+            label = f"[ensemble {k}/{len(planned)}] {name} {member.solver} dx={dx:g}"
+            rec = run_planned(member, root, label, force=force, progress=progress)
         else:
             folder = member.folder(root)
             rec = read_record(folder) or RunRecord(
@@ -239,20 +243,9 @@ def _parameter_ladders(
         )
         done = {}
         for p in mine:
-            rec = run_case(
-                p.case_path,
-                p.solver,
-                dx=p.dx,
-                variant=p.variant,
-                overrides=dict(p.overrides),
-                root=root,
-                force=force,
-                case=p.case,
+            done[p.variant] = run_planned(
+                p, root, f"{p.case_name} {p.solver} dx={p.dx:g} {p.variant}", force=force
             )
-            label = f"{p.case_name} {p.solver} dx={p.dx:g} {p.variant}"
-            state = "reused" if rec.reused else rec.status
-            print(f"{label}: {state} ({rec.reason}) {rec.wall_time_s:.1f} s", file=sys.stderr)
-            done[p.variant] = rec
         rows += parameter_rows(source.case, own, done)
     return rows
 
