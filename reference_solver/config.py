@@ -14,8 +14,9 @@ Besides the free-surface flows of the validation cases, the objects describe the
 code verification (docs/code_verification.md): a body force besides gravity and zero gravity
 (``SolverConfig.body_force``, ``gravity=(0, 0)``), initial velocities and densities from the case
 (``FluidParticles.vx``, ``vy``, ``rho``), periodic boxes (``SolverConfig.periodic`` over ``domain``),
-free-slip Adami walls (``wall_slip``) and the Bonet & Lok kernel-gradient correction
-(``kernel_correction``). Each defaults to the solver as it was, bit for bit.
+free-slip Adami walls (``wall_slip``), the Bonet & Lok kernel-gradient correction
+(``kernel_correction``) and the source terms of a manufactured solution (``SolverConfig.manufactured``,
+``reference_solver.sources``). Each defaults to the solver as it was, bit for bit.
 
 Names are checked when the objects are built, so that a typo fails before any compilation:
 
@@ -35,6 +36,7 @@ import numpy as np
 
 from .kernels import KERNEL_RADIUS
 from .options import OPTIONS, option_id
+from .sources import SOURCE_IDS
 
 
 def _as_float_array(name: str, values: object) -> np.ndarray:
@@ -173,6 +175,41 @@ class Setup:
         names = [body.name for body in self.bodies]
         if len(set(names)) != len(names):
             raise ValueError(f"body names must be unique, got {names}")
+
+
+@dataclass(frozen=True)
+class ManufacturedSolution:
+    """A manufactured solution whose source terms the run adds (``reference_solver.sources``).
+
+    ``name`` is one of ``sources.SOURCE_IDS``; ``velocity`` U [m/s], ``pressure`` P and ``background``
+    P_b [Pa], ``length`` the
+    channel's period L [m] and ``height`` its width H [m] (walls at y = 0 and y = H). ``rho0`` [kg/m^3],
+    ``c0`` [m/s], ``eos``, ``eos_p1``, ``eos_p2`` and ``viscosity`` nu [m^2/s] are the solution's own
+    constants (its density is rho(p) by that EOS), set from the case: a planted fault of the solver's
+    constants leaves them.
+    """
+
+    name: str
+    velocity: float
+    pressure: float
+    background: float
+    length: float
+    height: float
+    rho0: float
+    c0: float
+    eos: str
+    eos_p1: float
+    eos_p2: float
+    viscosity: float
+
+    def __post_init__(self) -> None:
+        if self.name not in SOURCE_IDS:
+            raise ValueError(f"manufactured solution must be one of {tuple(SOURCE_IDS)}, not {self.name!r}")
+        option_id("eos", self.eos)
+        for name in ("length", "height", "rho0", "c0"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0.0):
+                raise ValueError(f"manufactured {name} must be positive and finite, not {value!r}")
 
 
 class Faults(NamedTuple):
@@ -317,6 +354,9 @@ class SolverConfig:
         Number of numba threads; default: numba's default.
     faults : Faults
         Planted defects for the sensitivity study (``reference_solver.faults``); default none.
+    manufactured : ManufacturedSolution, optional
+        The manufactured solution whose source terms every rate evaluation adds to the fluid's rates
+        (``reference_solver.sources``); none by default.
     """
 
     dx: float
@@ -358,6 +398,7 @@ class SolverConfig:
     steady_window: float = 1.0
     n_threads: int | None = None
     faults: Faults = Faults()
+    manufactured: ManufacturedSolution | None = None
 
     def __post_init__(self) -> None:
         if self.dim != 2:

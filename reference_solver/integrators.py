@@ -6,6 +6,8 @@ nu the viscous term's stiffest diffusivity, ``params.diffusive_viscosity``: 3 nu
 clipped so that a step ends exactly on the next output time (the last two steps before it share the
 remaining time when it is less than two steps, so that no step is tiny), and stop early (returning a status
 code, never raising) when dt is not finite, falls below the floor, or a fluid particle crosses a moving body.
+With a manufactured solution (``StepControls.source``) each evaluation is followed by its source terms at the
+evaluation's time t + dt (``sources.add_source_rates``).
 
 ``"symplectic"``: kick-drift-kick leapfrog (velocity Verlet; Verlet 1967, Swope et al. 1982, J. Chem. Phys.
 76, 637), second order, time-reversible for position-dependent forces, with ONE evaluation per step:
@@ -80,6 +82,7 @@ from .pair_lists import SortBuffers, sort_particles
 from .params import SchemeParams, diffusive_viscosity
 from .scheme import evaluate_rates
 from .shifting import ShiftParams, shift_positions
+from .sources import SOURCE_NONE, SourceParams, add_source_rates
 from .thin_bodies import FaceStates, segment_hits_box, set_body_lines
 
 
@@ -105,6 +108,9 @@ class StepControls(NamedTuple):
     solver, 0 for a lost half kick."""
     shift: ShiftParams
     """Particle shifting after each position update (``reference_solver.shifting``); kind 0: off."""
+    source: SourceParams
+    """The manufactured solution whose source terms each rate evaluation adds, at the evaluation's time
+    (``reference_solver.sources``); kind 0: none."""
 
 
 STATUS_REACHED = 0
@@ -418,6 +424,7 @@ def advance(
     boxes = np.zeros((max(n_bodies, 1), 4))
     shifting = controls.shift.kind != SHIFT_NONE
     shift_work = np.empty((2, kind.size if shifting else 0))
+    forced = controls.source.kind != SOURCE_NONE
     v_max, a_max = max_speed_and_acceleration(fields, kind)
     n_logged = 0
     dt = 0.0
@@ -453,8 +460,12 @@ def advance(
             shift_positions(fields, kind, buffers.cell_start, grid, controls.shift, dt, v_max, shift_work)
         if verlet:
             evaluate_rates(fields, tags, grid, buffers, prm, F_VX, F_RHO, faces, pair_loop)
+            if forced:
+                add_source_rates(fields, kind, t + dt, controls.source)
         else:
             evaluate_rates(fields, tags, grid, buffers, prm, F_AUX_VX, F_AUX_RHO, faces, pair_loop)
+            if forced:
+                add_source_rates(fields, kind, t + dt, controls.source)
             final_kick(fields, kind, dt * controls.kick_factor, dynamic, prm.rho0)
         v_max, a_max = max_speed_and_acceleration(fields, kind)
         t = t_target if last else t + dt

@@ -79,6 +79,7 @@ from .probes import ProbeSampler
 from .run_state import Checkpoints, RunLog, capture, restore
 from .scheme import equation_of_state, evaluate_rates
 from .shifting import ShiftParams
+from .sources import NO_SOURCE, SOURCE_IDS, SourceParams, add_source_rates
 from .thin_bodies import body_thickness, make_face_states, set_body_lines
 from .variant import LoopVariant, loop_variant
 
@@ -192,6 +193,7 @@ class System:
                 h=config.h,
                 dim=config.dim,
             ),
+            source=source_params(config),
         )
 
     def advance(self, t: float, t_target: float, step: int, dt_log: np.ndarray) -> tuple:
@@ -272,6 +274,27 @@ def scheme_params(config: SolverConfig) -> SchemeParams:
     )
 
 
+def source_params(config: SolverConfig) -> SourceParams:
+    """The manufactured solution of a run as the step loop receives it (``sources.NO_SOURCE``: none)."""
+    m = config.manufactured
+    if m is None:
+        return NO_SOURCE
+    return SourceParams(
+        kind=SOURCE_IDS[m.name],
+        velocity=m.velocity,
+        wavenumber=2.0 * math.pi / m.length,
+        height=m.height,
+        pressure=m.pressure,
+        background=m.background,
+        rho0=m.rho0,
+        c0=m.c0,
+        eos_id=option_id("eos", m.eos),
+        eos_p1=m.eos_p1,
+        eos_p2=m.eos_p2,
+        nu=m.viscosity,
+    )
+
+
 def _check_periodic_walls(
     fields: np.ndarray, tags: np.ndarray, domain: tuple[float, ...], periodic: tuple[bool, bool]
 ) -> None:
@@ -323,7 +346,8 @@ def _output_times(config: SolverConfig) -> np.ndarray:
 
 
 def rates_at_start(system: System) -> None:
-    """Place the bodies at t = 0 and evaluate the rates of the initial state."""
+    """Place the bodies at t = 0 and evaluate the rates of the initial state (with a manufactured
+    solution's source terms at t = 0, ``sources.add_source_rates``)."""
     advance_bodies_to(system, 0.0)
     evaluate_rates(
         system.fields,
@@ -336,6 +360,8 @@ def rates_at_start(system: System) -> None:
         system.faces,
         system.pair_loop,
     )
+    if system.controls.source.kind != NO_SOURCE.kind:
+        add_source_rates(system.fields, system.tags[T_KIND], 0.0, system.controls.source)
 
 
 def advance_bodies_to(system: System, t: float) -> None:

@@ -24,7 +24,10 @@ One evaluation, as the integrators call it, is
    pressure force, Monaghan's artificial viscosity, the optional laminar viscosity (Morris et al.'s
    Laplacian, or Monaghan's pairwise-radial form, ``SolverConfig.viscous_term``) and the optional
    delta-SPH density diffusion (the gradient terms with the pair's corrected gradient
-   (L_i + L_j) / 2 grad W_ij when the correction is on), then adds gravity and the body force.
+   (L_i + L_j) / 2 grad W_ij when the correction is on), then adds gravity and the body force;
+5. with a manufactured solution only, its source terms at every fluid particle, outside the pair loop
+   (``reference_solver.sources.add_source_rates``; the integrators call it after this evaluation, with the
+   evaluation's time, which this function does not know).
 
 Particle data live in two 2D arrays whose rows are the fields (so that sorting is one gather): ``fields``
 (float64, rows ``F_*``) and ``tags`` (int64, rows ``T_*``), laid out in ``reference_solver.layout``. Particle
