@@ -36,6 +36,7 @@ from validation.checks.kinds import REFERENCE_KINDS, Reference
 from validation.schema.ensemble import Ensemble
 from validation.schema.expressions import ExpressionError, compile_expression
 from validation.schema.geometry import case_constants, given_constants  # noqa: F401 - part of the interface
+from validation.schema.manufactured import Manufactured
 from validation.schema.names import close_match, unknown_name
 from validation.schema.parts import (  # noqa: F401 - the parts are part of the case module's interface
     EOS,
@@ -70,6 +71,7 @@ from validation.schema.parts import (  # noqa: F401 - the parts are part of the 
 from validation.schema.perturbations import InputUncertainty
 from validation.schema.safe_yaml import YAMLRefused, load_bounded, read_bounded
 from validation.schema.versions import REMOVED_KINDS, SCHEMA_VERSION, file_version, version_message
+from validation.theory.manufactured import WALL_SLIP
 
 CASES_DIR = Path(__file__).resolve().parent.parent / "cases"
 
@@ -118,6 +120,13 @@ class Case(StrictModel):
     )
     initial: InitialFields = Field(
         default_factory=InitialFields, description="Initial velocity, pressure and free-surface fields."
+    )
+    manufactured: Manufactured | None = Field(
+        None,
+        description=(
+            "A manufactured solution whose source terms the solver adds; the fluid starts from it "
+            "(validation/schema/manufactured.py)."
+        ),
     )
     geometry: list[Part] = Field(min_length=1, description="Named parts of the case.")
     probes: Probes
@@ -420,6 +429,36 @@ def _check_consistency(case: Case) -> list[tuple[tuple[Any, ...], str]]:
         problems.append((("fluid", "sound_speed"), "sound speed must be positive"))
     problems += check_functionals(case) + check_comparisons(case) + _input_uncertainty_problems(case)
     problems += _ensemble_problems(case)
+    problems += _manufactured_problems(case)
+    return problems
+
+
+def _manufactured_problems(case: Case) -> list[tuple[tuple[Any, ...], str]]:
+    """A manufactured solution's channel is the domain box: periodic in x alone, from y = 0, walls (plates)
+    at its bottom and top, no gravity or body force, and no ``initial`` fields (the solution gives them)."""
+    m = case.manufactured
+    if m is None:
+        return []
+    where = ("manufactured", "solution")
+    problems: list[tuple[tuple[Any, ...], str]] = []
+    if case.space is None or case.space.box is None or case.space.periodic != ["x"]:
+        problems.append((where, f"{m.solution} needs domain.box periodic in x alone (the channel's period)"))
+        return problems
+    x0, _, y0, y1 = case.space.box
+    if x0 != 0.0 or y0 != 0.0:
+        problems.append((("domain", "box"), f"{m.solution}: the channel starts at x = 0 and y = 0"))
+    walls = sorted(round(p.y, 12) for p in case.plates)
+    if walls != [0.0, round(y1, 12)]:
+        problems.append((("geometry",), f"{m.solution} needs one plate at y = 0 and one at y = {y1:g} m"))
+    if case.gravity != 0.0 or any(case.body_force):
+        problems.append((where, f"{m.solution} has no gravity or body force (gravity 0, body_force [0, 0])"))
+    init = case.initial
+    if any(getattr(init, f) is not None for f in ("vx", "vy", "pressure")) or init.eta:
+        problems.append((("initial",), f"{m.solution} gives the initial fields itself: no initial: block"))
+    if case.numerics.boundary != "adami" or case.numerics.wall_slip != WALL_SLIP[m.solution]:
+        problems.append(
+            (("numerics", "wall_slip"), f"{m.solution} verifies Adami {WALL_SLIP[m.solution]} walls")
+        )
     return problems
 
 

@@ -33,11 +33,19 @@ class TaitEOS(StrictModel):
     kind: Literal["tait"]
     gamma: float = Field(7.0, gt=1.0, description="Polytropic exponent [-]; 7 for water.")
 
+    def solver_parameters(self) -> tuple[float, float]:
+        """The reference solver's two EOS parameters (``reference_solver.eos``): (gamma, unused)."""
+        return self.gamma, 0.0
+
 
 class LinearEOS(StrictModel):
     """Linear equation of state, p = c0^2 (rho - rho0)."""
 
     kind: Literal["linear"]
+
+    def solver_parameters(self) -> tuple[float, float]:
+        """The reference solver's two EOS parameters (``reference_solver.eos``): both unused."""
+        return 0.0, 0.0
 
 
 class MieGruneisenEOS(StrictModel):
@@ -46,6 +54,10 @@ class MieGruneisenEOS(StrictModel):
     kind: Literal["mie_gruneisen"]
     s: float = Field(gt=0.0, description="Slope of the linear Us-up Hugoniot [-] (water: about 1.79).")
     gamma0: float = Field(ge=0.0, description="Gruneisen coefficient Gamma0 [-] (water: about 1.65).")
+
+    def solver_parameters(self) -> tuple[float, float]:
+        """The reference solver's two EOS parameters (``reference_solver.eos``): (s, Gamma0)."""
+        return self.s, self.gamma0
 
 
 EOS = Annotated[TaitEOS | LinearEOS | MieGruneisenEOS, Field(discriminator="kind")]

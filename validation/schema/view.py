@@ -40,6 +40,7 @@ class CaseView(Protocol):
     space: DomainBox | None
     constants: dict[str, float | str]
     initial: InitialFields
+    manufactured: Any
     geometry: list[Part]
     probes: Probes
     numerics: Numerics

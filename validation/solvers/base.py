@@ -16,6 +16,15 @@ from validation.results.format import build_results, build_snapshots
 Progress = Callable[[float, float, int], None]
 
 
+def no_source_term(solver: str) -> str:
+    """Why ``solver`` is n/a on a case with a manufactured solution (``Case.manufactured``): the forced
+    equations need source terms that only the reference solver adds (``reference_solver.sources``)."""
+    return (
+        f"{solver} takes no source term, which the case's manufactured solution needs "
+        "(validation/theory/manufactured.py)"
+    )
+
+
 class SolverUnavailable(RuntimeError):
     """The solver cannot run here (e.g. an optional package is not installed); the message says why."""
 

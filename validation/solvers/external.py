@@ -49,6 +49,7 @@ from reference_solver.layout import F_MASS, F_RHO, F_VX, F_VY, F_X, F_Y, T_BODY,
 from reference_solver.runner import System
 from validation.case import Case, Numerics
 from validation.schema.safe_yaml import YAMLRefused, load_bounded, read_bounded
+from validation.solvers.base import no_source_term
 from validation.solvers.reference_sph import build_config, build_setup, eos_parameters, h_over_dx, run_domain
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
@@ -291,6 +292,8 @@ class ExternalSolver:
 
     def applies_to(self, case: Case) -> tuple[bool, str]:
         decl = self.declaration
+        if case.manufactured is not None:
+            return False, no_source_term(self.name)
         if case.name in decl.not_applicable:
             return False, decl.not_applicable[case.name]
         if decl.cases is not None and case.name not in decl.cases:

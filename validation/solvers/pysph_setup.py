@@ -16,7 +16,7 @@ from reference_solver.eos import EOS_IDS, hydrostatic_density
 from reference_solver.initial_state import hydrostatic_depth
 from reference_solver.kernels import KERNEL_RADIUS
 from validation.case import Case, Numerics
-from validation.solvers.base import SolverUnavailable
+from validation.solvers.base import SolverUnavailable, no_source_term
 from validation.solvers.reference_sph import h_over_dx
 
 UNAVAILABLE = "PySPH is not installed: pip install -e .[peers]"
@@ -78,6 +78,8 @@ def unsupported(case: Case, numerics: Numerics) -> str:
     >>> unsupported(case, case.numerics.model_copy(update={"kernel_correction": "bonet_lok"}))[:40]
     'numerics.kernel_correction = bonet_lok: '
     """
+    if case.manufactured is not None:
+        return no_source_term("the PySPH adapter")
     if case.fluid.eos.kind != "tait":
         return "the PySPH adapter models the Tait equation of state only"
     if numerics.kernel_correction != "none":

@@ -24,6 +24,7 @@ from reference_solver import (
     run,
     solver_version,
 )
+from reference_solver.config import ManufacturedSolution
 from reference_solver.faults import plant_fault
 from reference_solver.geometry import rectangle_body, tank_walls
 from reference_solver.kernels import KERNEL_RADIUS
@@ -33,7 +34,9 @@ from validation.results import provenance
 from validation.schema import geometry as geo
 from validation.schema.ensemble import perturbed_positions
 from validation.schema.expressions import compile_expression
+from validation.schema.manufactured import solution_parameters
 from validation.solvers.base import Progress, RunOutput, particle_run_output
+from validation.theory import manufactured
 
 
 def apply_overrides(numerics: Numerics, overrides: dict[str, Any]) -> Numerics:
@@ -108,13 +111,18 @@ def build_setup(case: Case, dx: float, numerics: Numerics | None = None) -> Any:
 
 
 def initial_state(case: Case, x: np.ndarray, y: np.ndarray, constants: dict[str, float]) -> dict[str, Any]:
-    """The ``initial`` fields at the fluid particles: vx, vy [m/s] and, from ``pressure``, rho [kg/m^3].
+    """The ``initial`` fields at the fluid particles: vx, vy [m/s] and, from ``pressure``, rho [kg/m^3];
+    with a manufactured solution, its velocity and density at t = 0 (``validation.theory.manufactured``).
 
     The density is the case's EOS inverted at the pressure (``reference_solver.eos.density_from_pressure``),
     particle by particle; a field the case leaves out is left to the solver (velocity zero, density its own
     initial state).
     """
     out: dict[str, Any] = {}
+    if case.manufactured is not None:
+        sp = solution_parameters(case)
+        values = manufactured.fields(x, y, 0.0, sp)
+        return {"vx": values[0], "vy": values[1], "rho": values[3]}
     for field in ("vx", "vy"):
         text = getattr(case.initial, field)
         if text is not None:
@@ -140,12 +148,7 @@ def initial_state(case: Case, x: np.ndarray, y: np.ndarray, constants: dict[str,
 
 def eos_parameters(case: Case) -> tuple[float, float]:
     """The solver's two EOS parameters (p1, p2) of the case's EOS (``reference_solver.eos``)."""
-    eos = case.fluid.eos
-    return {
-        "tait": lambda: (eos.gamma, 0.0),
-        "linear": lambda: (0.0, 0.0),
-        "mie_gruneisen": lambda: (eos.s, eos.gamma0),
-    }[eos.kind]()
+    return case.fluid.eos.solver_parameters()
 
 
 def run_domain(case: Case, numerics: Numerics, dx: float) -> tuple[float, float, float, float]:
@@ -214,6 +217,30 @@ def build_config(case: Case, numerics: Numerics, dx: float, t_end: float) -> Any
         dt_floor=numerics.health.dt_floor,
         steady_ke_fraction=steady.ke_fraction if steady else None,
         steady_window=steady.window if steady else 1.0,
+        manufactured=manufactured_solution(case),
+    )
+
+
+def manufactured_solution(case: Case) -> ManufacturedSolution | None:
+    """The solver's record of the case's manufactured solution (its constants the case's own), or None."""
+    m = case.manufactured
+    if m is None:
+        return None
+    p1, p2 = eos_parameters(case)
+    x0, x1, y0, y1 = case.space.box
+    return ManufacturedSolution(
+        name=m.solution,
+        velocity=m.velocity,
+        pressure=m.pressure,
+        background=m.background,
+        length=x1 - x0,
+        height=y1 - y0,
+        rho0=case.fluid.rho0,
+        c0=case.c0,
+        eos=case.fluid.eos.kind,
+        eos_p1=p1,
+        eos_p2=p2,
+        viscosity=case.fluid.viscosity,
     )
 
 

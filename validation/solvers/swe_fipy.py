@@ -18,7 +18,7 @@ from validation.case import Case
 from validation.results import provenance
 from validation.results.format import build_results
 from validation.schema.geometry import gate_opening
-from validation.solvers.base import Progress, RunOutput
+from validation.solvers.base import Progress, RunOutput, no_source_term
 from validation.solvers.swe import GateSpec, SWEProblem, run_swe
 
 SOLVER_VERSION = "swe-muscl-hll-2"
@@ -53,6 +53,8 @@ class SWEFiPyAdapter:
         return f"{SOLVER_VERSION}+{self.backend}"
 
     def applies_to(self, case: Case) -> tuple[bool, str]:
+        if case.manufactured is not None:
+            return False, no_source_term("the shallow-water solver")
         if len(case.tanks) != 1:
             return False, "the shallow-water adapter models one channel (one tank)"
         if len(case.moving_bodies) > 1:

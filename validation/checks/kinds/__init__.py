@@ -31,6 +31,7 @@ from validation.checks.kinds.hydrostatic_pressure import HydrostaticPressure
 from validation.checks.kinds.kinetic_energy_rest import KineticEnergyRest
 from validation.checks.kinds.levels_kept import LevelsKept
 from validation.checks.kinds.lumped_levels import LumpedLevels
+from validation.checks.kinds.manufactured_solution import ManufacturedSolution
 from validation.checks.kinds.martin_moyce_front import MartinMoyceFront
 from validation.checks.kinds.momentum_conservation import MomentumConservation
 from validation.checks.kinds.poiseuille_profile import PoiseuilleProfile
@@ -73,6 +74,7 @@ KINDS: tuple[type[CheckSpec], ...] = (
     PoiseuilleProfile,
     TaylorGreenVelocity,
     TaylorGreenDecay,
+    ManufacturedSolution,
     MomentumConservation,
     FacePressure,
     LevelsKept,

@@ -227,7 +227,8 @@ def needs_snapshot(case: CaseView, time: float, field: str = "time") -> list[Pro
 
 
 def fluid_snapshot(ctx: Any, time: float) -> dict[str, np.ndarray]:
-    """The fluid particles' x, y, vx, vy, rho (float64) of the snapshot at ``time``, and its time ``t``.
+    """The fluid particles' x, y, vx, vy, rho (and p where the solver writes it; float64) of the snapshot at
+    ``time``, and its time ``t``.
 
     NotApplicable when the solver writes no snapshots; MissingData when none lies within one output
     interval of ``time`` (the run stopped before it).
@@ -240,7 +241,8 @@ def fluid_snapshot(ctx: Any, time: float) -> dict[str, np.ndarray]:
     if k < 0 or abs(times[k] - time) > ctx.case.probes.output_dt:
         raise MissingData(f"no snapshot at t = {time} s")
     fluid = snaps["kind"].values == 0
-    out = {name: snaps[name].values[k, fluid].astype(np.float64) for name in ("x", "y", "vx", "vy", "rho")}
+    names = ("x", "y", "vx", "vy", "rho", *(("p",) if "p" in snaps else ()))
+    out = {name: snaps[name].values[k, fluid].astype(np.float64) for name in names}
     out["t"] = np.float64(times[k])
     return out
 
