@@ -442,3 +442,15 @@ taylor_green:
       The masses scale every pair sum (pressure, viscous, continuity) by 1.02: the viscous decay rate by
       2 %, against an 18 % tolerance, and the velocity field at t = 0.5 s by 2 % of 2 nu k^2 t = 0.32,
       0.6 %, against 7 %.
+mms_noslip_wall:
+  kernel_w_x1.05:
+    expect: blind
+    reason: >-
+      Without delta-SPH or shifting the scheme evaluates W only in the Shepard-normalised ratios of the
+      Adami wall state (Adami, Hu & Adams 2012); a factor on W cancels in every ratio.
+mms_free_slip_wall:
+  kernel_w_x1.05:
+    expect: blind
+    reason: >-
+      Without delta-SPH or shifting the scheme evaluates W only in the Shepard-normalised ratios of the
+      Adami wall state (Adami, Hu & Adams 2012); a factor on W cancels in every ratio.

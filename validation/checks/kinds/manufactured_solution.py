@@ -9,8 +9,9 @@ so that the error is relative to the pressure's variation, not to P_b), at the s
 (volume weights m / rho, :func:`validation.checks.fields.relative_l2_error`), evaluated at the snapshot's
 own time. The
 detail line also gives the error over the near-wall band (particles within one kernel support of a wall),
-where the wall model acts, and over the rest, each relative to the whole field's norm (their squares add up
-to the error's), so that a wall error shows where it is.
+where the wall model acts, relative to the band's own norm (``near_wall``), and the shares of the band and of
+the rest in the error, relative to the whole field's norm (``near_wall_share``, ``interior_share``: their
+squares add up to the error's), so that a wall error shows where it is.
 """
 
 from __future__ import annotations
@@ -74,15 +75,21 @@ class ManufacturedSolution(CheckSpec):
         height = sp.height
         band = (snap["y"] < support) | (snap["y"] > height - support)
         volume = 1.0 / snap["rho"]
-        norm = np.sqrt(np.sum(volume * np.sum(np.reshape(reference, (volume.size, -1)) ** 2, axis=1)))
+        exact2 = volume * np.sum(np.reshape(reference, (volume.size, -1)) ** 2, axis=1)
         squared = volume * np.sum(np.reshape(values - reference, (volume.size, -1)) ** 2, axis=1)
+        norm = np.sum(exact2)
         parts = {
-            name: float(np.sqrt(np.sum(squared[where])) / norm)
-            for name, where in (("near_wall", band), ("interior", ~band))
+            "near_wall_share": float(np.sqrt(np.sum(squared[band]) / norm)),
+            "interior_share": float(np.sqrt(np.sum(squared[~band]) / norm)),
+            "near_wall": float(np.sqrt(np.sum(squared[band]) / np.sum(exact2[band])))
+            if band.any()
+            else np.nan,
         }
         detail = (
             f"{snap['x'].size} fluid particles at t = {float(snap['t']):.4g} s; within {support:.3g} m of a "
-            f"wall ({int(band.sum())}): {parts['near_wall']:.3g}, the rest: {parts['interior']:.3g}"
+            f"wall ({int(band.sum())}): {parts['near_wall']:.3g} of the band's own norm; shares of the "
+            f"field's norm: {parts['near_wall_share']:.3g} near the walls, {parts['interior_share']:.3g} "
+            "the rest"
         )
         return error, detail, parts
 
