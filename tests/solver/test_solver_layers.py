@@ -10,7 +10,7 @@ PACKAGE = Path(reference_solver.__file__).parent
 LAYERS = [
     {"layout", "numba_cache", "geometry"},
     {"kernels", "eos", "motion"},
-    {"options", "equations", "kernel_verification"},
+    {"options", "equations", "kernel_verification", "sources"},
     {"config", "neighbours", "params"},
     {"variant"},
     {"thin_bodies", "shifting", "pair_lists", "kernel_correction", "pair_terms"},

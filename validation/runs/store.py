@@ -89,6 +89,7 @@ RUN_CODE: tuple[str, ...] = (
     "validation/schema",
     "validation/solvers",
     "validation/results",
+    "validation/theory/manufactured.py",
     "validation/theory/sluice_gate.py",
 )
 

@@ -17,8 +17,7 @@ from pydantic import Field, field_validator
 from reference_solver.sources import SourceParams
 from validation.schema.names import unknown_name
 from validation.schema.parts import StrictModel
-from validation.theory import manufactured
-from validation.theory.manufactured import SOLUTIONS
+from validation.theory.manufactured import SOLUTIONS, parameters
 
 if TYPE_CHECKING:
     from validation.schema.view import CaseView
@@ -54,7 +53,7 @@ def solution_parameters(case: CaseView) -> SourceParams:
         raise ValueError(f"case {case.name} has no manufactured solution")
     x0, x1, y0, y1 = case.space.box
     p1, p2 = case.fluid.eos.solver_parameters()
-    return manufactured.parameters(
+    return parameters(
         m.solution,
         velocity=m.velocity,
         pressure=m.pressure,

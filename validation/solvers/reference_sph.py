@@ -36,7 +36,7 @@ from validation.schema.ensemble import perturbed_positions
 from validation.schema.expressions import compile_expression
 from validation.schema.manufactured import solution_parameters
 from validation.solvers.base import Progress, RunOutput, particle_run_output
-from validation.theory import manufactured
+from validation.theory.manufactured import fields as manufactured_fields
 
 
 def apply_overrides(numerics: Numerics, overrides: dict[str, Any]) -> Numerics:
@@ -121,7 +121,7 @@ def initial_state(case: Case, x: np.ndarray, y: np.ndarray, constants: dict[str,
     out: dict[str, Any] = {}
     if case.manufactured is not None:
         sp = solution_parameters(case)
-        values = manufactured.fields(x, y, 0.0, sp)
+        values = manufactured_fields(x, y, 0.0, sp)
         return {"vx": values[0], "vy": values[1], "rho": values[3]}
     for field in ("vx", "vy"):
         text = getattr(case.initial, field)

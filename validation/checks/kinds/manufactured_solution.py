@@ -27,7 +27,7 @@ from validation.checks.fields import relative_l2_error
 from validation.checks.kinds.common import fluid_snapshot, needs_snapshot
 from validation.schema.geometry import NotApplicable
 from validation.schema.manufactured import solution_parameters
-from validation.theory import manufactured
+from validation.theory.manufactured import fields as manufactured_fields
 
 if TYPE_CHECKING:
     from validation.schema.view import CaseView
@@ -62,7 +62,7 @@ class ManufacturedSolution(CheckSpec):
         snap = fluid_snapshot(ctx, self.time)
         case = ctx.case
         sp = solution_parameters(case)
-        exact = manufactured.fields(snap["x"], snap["y"], float(snap["t"]), sp)
+        exact = manufactured_fields(snap["x"], snap["y"], float(snap["t"]), sp)
         if self.field == "velocity":
             values = np.column_stack([snap["vx"], snap["vy"]])
             reference = exact[:2].T
