@@ -2,7 +2,8 @@
 
 Layers, each importing only the ones before it: ``layout`` (the rows of the particle arrays, the particle
 kinds; imports nothing), ``kernels`` and ``eos`` (smoothing kernels, equations of state), ``options`` (every
-named option and its integer id) -> ``equations`` (the SPH equations, pair by pair) -> ``neighbours``
+named option and its integer id) -> ``equations`` (the SPH equations, pair by pair) and ``sources`` (a
+manufactured solution's source terms, the scheme's stage 5) -> ``neighbours``
 (cell-linked search, the one ``Grid``) -> ``scheme`` (the ordered stages of one rate evaluation) ->
 ``integrators`` (the compiled step loops, ``StepControls``) -> ``probes``, ``health`` -> ``initial_state``
 (the particle arrays at t = 0) -> ``run_state`` (a run's whole state between two output times, which a
