@@ -40,6 +40,11 @@ def test_bench_runs_reference_alone_and_reports_pysph_unavailable(tmp_path, monk
     assert any(n.startswith("pysph: unavailable (") for n in doc["notes"])
     on_disk = json.loads((tmp_path / "bench.json").read_text())
     assert set(on_disk) >= {"created", "machine", "tables", "figures", "notes", "raw"}
+    from validation.results.provenance import git_commit
+    from validation.runs.store import code_digest
+
+    assert on_disk["machine"]["run_code_digest"] == code_digest()  # the code it timed
+    assert on_disk["machine"]["git_commit"] == git_commit()
     assert (tmp_path / "bench.png").stat().st_size > 0
     runs = on_disk["raw"]["runs"]
     assert [(r["case"], r["solver"]) for r in runs] == [

@@ -63,6 +63,7 @@ from reference_solver.kernels import KERNEL_RADIUS
 from validation.case import CASES_DIR, load_case
 from validation.results import provenance
 from validation.results.atomic import write_json
+from validation.runs.store import code_digest
 from validation.schema.geometry import gate_opening
 from validation.solvers.pysph_adapter import simulate
 from validation.solvers.pysph_stock import simulate_stock
@@ -512,9 +513,13 @@ def run_bench(options: BenchOptions, log: Any = print) -> dict[str, Any]:
 
 
 def _machine(load_before: list[float], load_after: list[float], bandwidth: dict[str, float]) -> dict:
-
+    """The machine and the code the bench measured: the commit (``provenance.git_commit``, ``-dirty`` for
+    uncommitted changes) and the digest of the run code (``validation.runs.store.code_digest``, what a run's
+    key holds), so that a figure can be matched to the code it timed."""
     return {
         **provenance.machine(),
+        "git_commit": provenance.git_commit(),
+        "run_code_digest": code_digest(),
         "load_before": load_before,
         "load_after": load_after,
         "memory_bandwidth": bandwidth,
