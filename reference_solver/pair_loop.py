@@ -353,26 +353,31 @@ def compute_rates(
                         ay[i] = by
                     drho[i] = 0.0
             for i in range(cell_start[stripes[stripe] * ncy], cell_start[stripes[stripe + 1] * ncy]):
-                if listed:  # one slice, i's pair list
+                # Two call sites, ``listed`` a constant in each: one site with a run-time ``listed`` is
+                # about 10 % slower per step and compiles no faster.
+                if listed:
                     base = i * PAIRS_PER_PARTICLE
-                    slices = (base, base + n_pairs[i], 0, 0, 0, 0, 0, 0)
+                    d_i, ax_i, ay_i = pairs_in_range(
+                        variant, i, base, base + n_pairs[i], True, pair_j, x, y, vx, vy, rho, p_rho2, mass,
+                        wvx, wvy, kind, lmat, prm, grid.period_x, grid.period_y, ax, ay, drho, body, faces,
+                    )  # fmt: skip
                 else:
                     cx, cy = cell_coords(x_sort[i], y_sort[i], grid)
                     slices = half_stencil(cell_start, i, cx, cy, grid)
-                d_i = 0.0
-                ax_i = 0.0
-                ay_i = 0.0
-                for part in range(4):
-                    begin = slices[2 * part]
-                    end = slices[2 * part + 1]
-                    if begin < end:
-                        d, dvx, dvy = pairs_in_range(
-                            variant, i, begin, end, listed, pair_j, x, y, vx, vy, rho, p_rho2, mass, wvx,
-                            wvy, kind, lmat, prm, grid.period_x, grid.period_y, ax, ay, drho, body, faces,
-                        )  # fmt: skip
-                        d_i += d
-                        ax_i += dvx
-                        ay_i += dvy
+                    d_i = 0.0
+                    ax_i = 0.0
+                    ay_i = 0.0
+                    for part in range(4):
+                        begin = slices[2 * part]
+                        end = slices[2 * part + 1]
+                        if begin < end:
+                            d, dvx, dvy = pairs_in_range(
+                                variant, i, begin, end, False, pair_j, x, y, vx, vy, rho, p_rho2, mass, wvx,
+                                wvy, kind, lmat, prm, grid.period_x, grid.period_y, ax, ay, drho, body, faces,
+                            )  # fmt: skip
+                            d_i += d
+                            ax_i += dvx
+                            ay_i += dvy
                 drho[i] += d_i
                 if kind[i] == FLUID:
                     ax[i] += ax_i
