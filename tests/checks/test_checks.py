@@ -4,6 +4,7 @@ a condition the kind declares holds."""
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -226,6 +227,25 @@ def test_lumped_levels_pass_the_ode_and_catch_a_slow_transfer():
         )
         res = evaluate(CheckContext(case, "reference_sph", 0.02, ds), spec)
         assert res.verdict == verdict, res
+
+
+def test_the_lumped_solution_is_solved_once_per_input_and_follows_the_gate():
+    from validation.case import parse_case
+
+    text = Path("cases/gate_transfer.yaml").read_text(encoding="utf-8")
+    case = parse_case(text, "cases/gate_transfer.yaml")
+    spec = _check(case, "levels_lumped")
+    first = spec.lumped_model(case, 3.0, case.probes.output_dt)
+    assert spec.lumped_model(parse_case(text), 3.0, case.probes.output_dt) is first
+    with pytest.raises(ValueError, match="read-only"):
+        first.h_a[0] = 0.0
+    # a gate lifted at half the speed is another input: another solution, a slower transfer
+    assert "      - [0.6, 0.0, 0.6]\n" in text
+    slower = parse_case(text.replace("      - [0.6, 0.0, 0.6]\n", "      - [1.2, 0.0, 0.6]\n"))
+    late = spec.lumped_model(slower, 3.0, case.probes.output_dt)
+    assert late is not first
+    k = int(np.searchsorted(first.time, 0.6))
+    assert late.h_a[k] > first.h_a[k] + 1e-3
 
 
 def test_martin_moyce_passes_the_experiment_and_catches_a_fast_front():

@@ -108,7 +108,19 @@ def channel_control():
 BLIND_BY_CONSTRUCTION = {"kernel_w_x1.05"}
 
 
-@pytest.mark.parametrize("name", sorted(set(FAULTS) - {"none"} - BLIND_BY_CONSTRUCTION))
+#: Defects that only set a physical option of the config (density diffusion off, a larger viscosity), each a
+#: pair loop of its own to compile cold: that such a setting changes a run is the physics tests' business
+#: (test_solver_physics, test_solver_capabilities), so they run in the slow tier only.
+CONFIG_SETTINGS = {"delta_sph_off", "viscosity_1e-2"}
+
+
+@pytest.mark.parametrize(
+    "name",
+    [
+        pytest.param(name, marks=pytest.mark.slow) if name in CONFIG_SETTINGS else name
+        for name in sorted(set(FAULTS) - {"none"} - BLIND_BY_CONSTRUCTION)
+    ],
+)
 def test_each_fault_changes_the_run(name, control, channel_control):
     """Each defect changes a run it applies to far above round-off (the column-and-gate set-up, or the
     periodic free-slip channel for the defects that need periodicity, free slip or viscosity)."""

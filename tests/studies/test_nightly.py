@@ -84,8 +84,11 @@ convergence:
 """
 
 TWO_VARIANTS = VariantTable(
-    solvers=["reference_sph"], variants={"default": {}, "dynamic": {"boundary": "dynamic"}}
+    solvers=["reference_sph"],
+    variants={"default": {}, "delta_half": {"delta_sph": {"kind": "fourtakas", "coefficient": 0.05}}},
 )
+"""Two variants that share one compiled pair loop (a coefficient is a run-time parameter), so that the
+nightly's machinery is tested without a second cold compilation in every worker."""
 
 
 def _task(path: Path, variant: str = "default", overrides: dict | None = None) -> NightlyTask:
@@ -159,7 +162,7 @@ def test_tiny_nightly_runs_reuses_resumes_and_flags(tiny: Path, tmp_path: Path, 
     assert history["wall_time_s"].gt(0).all()
     pp = history[history["check"] == "pressure_profile"]
     assert pp["observed_order"].map(math.isfinite).all()
-    assert (tmp_path / "nightly" / "runs" / "tiny_tank" / "reference_sph" / "dynamic" / "dx0.02").is_dir()
+    assert (tmp_path / "nightly" / "runs" / "tiny_tank" / "reference_sph" / "delta_half" / "dx0.02").is_dir()
 
     # a second nightly with unchanged inputs runs nothing
     before = _run_json(tmp_path)
@@ -171,7 +174,7 @@ def test_tiny_nightly_runs_reuses_resumes_and_flags(tiny: Path, tmp_path: Path, 
 
     # the next night: an interrupted nightly left one run unfinished (its folder is gone), and the
     # history says the previous nightly was better than now (a regression injected into it)
-    gone = tmp_path / "nightly" / "runs" / "tiny_tank" / "reference_sph" / "dynamic" / "dx0.02"
+    gone = tmp_path / "nightly" / "runs" / "tiny_tank" / "reference_sph" / "delta_half" / "dx0.02"
     shutil.rmtree(gone)
     hist = read_history(tmp_path / "history")
     prev = hist["nightly_id"] == latest_nightly(hist)["nightly_id"].iloc[0]
@@ -184,7 +187,7 @@ def test_tiny_nightly_runs_reuses_resumes_and_flags(tiny: Path, tmp_path: Path, 
     fourth = _run(tiny, tmp_path, client, day=3, report=True, thresholds=loose)
     # it resumes: only the run whose folder is gone runs again
     rerun = [(r.variant, r.dx) for r in fourth.records if not r.reused]
-    assert rerun == [("dynamic", 0.02)]
+    assert rerun == [("delta_half", 0.02)]
     assert (gone / "run.json").exists()
     after = _run_json(tmp_path)
     assert {p: v for p, v in after.items() if gone not in p.parents} == {
@@ -201,7 +204,7 @@ def test_tiny_nightly_runs_reuses_resumes_and_flags(tiny: Path, tmp_path: Path, 
     flags_part = report.split("## Nightly regressions")[1].split("## Nightly history")[0]
     assert f"{len(fourth.flags)} regressions and 0 failing runs" in flags_part
     assert flags_part.count("| metric_grew | tiny_tank |") == 4
-    assert "reference_sph@dynamic" in flags_part
+    assert "reference_sph@delta_half" in flags_part
     assert "figures/extra/nightly_trend_tiny_tank.png" in report
     assert (tmp_path / "nightly" / "figures" / "extra" / "nightly_trend_tiny_tank.png").stat().st_size > 0
     assert (tmp_path / "nightly" / "runs" / "tiny_tank").is_dir()  # the report leaves the runs alone

@@ -249,7 +249,7 @@ def test_sensitivity_command_on_the_hydrostatic_tank(tmp_path, capsys):
 
     out = tmp_path / "sens"
     args = ["sensitivity", "hydrostatic_tank", "--fault", "gravity_plus5", "--fault", "viscosity_1e-2"]
-    args += ["--dx", "0.1", "--t-end", "2.0", "--workers", "1", "--out", str(out)]
+    args += ["--dx", "0.1", "--t-end", "2.0", "--workers", "1", "--no-orders", "--out", str(out)]
     assert main(args) == 0
     m = load_matrix(out / "matrix.json")
     s = m.summary("hydrostatic_tank")

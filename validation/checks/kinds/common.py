@@ -204,18 +204,37 @@ class GateRoles(TransferRoles):
         return super().check_case(case) + needs_part(case, self.gate, "moving_body", "gate")
 
     def lumped_model(self, case: CaseView, t_end: float, output_dt: float) -> TwoTankResult:
-        """The lumped two-tank ODE (Swamee 1992 discharge) for the case's tanks and gate law."""
+        """The lumped two-tank ODE (Swamee 1992 discharge) for the case's tanks and gate law.
+
+        The solution is a pure function of the tanks, the gate's motion, the times and gravity; it is
+        solved once per process for each such set (every check and table of a case asks for it) and its
+        arrays are returned read-only.
+        """
         a, b = self.regions(case)
-        return solve_two_tank(
+        args = (
             geo.region_length(a),
             geo.region_length(b),
             geo.initial_level(case, a),
             geo.initial_level(case, b),
-            geo.gate_opening(case, self.gate),
-            t_end=t_end,
-            output_dt=output_dt,
-            g=case.gravity,
         )
+        body = geo.part(case, self.gate)
+        key = (*args, body.model_dump_json(), geo.floor(case), t_end, output_dt, case.gravity)
+        result = _LUMPED_SOLUTIONS.get(key)
+        if result is None:
+            result = solve_two_tank(
+                *args, geo.gate_opening(case, self.gate), t_end=t_end, output_dt=output_dt, g=case.gravity
+            )
+            for values in (result.time, result.h_a, result.h_b, result.discharge):
+                values.setflags(write=False)
+            if len(_LUMPED_SOLUTIONS) >= _LUMPED_CACHE_SIZE:
+                _LUMPED_SOLUTIONS.pop(next(iter(_LUMPED_SOLUTIONS)))
+            _LUMPED_SOLUTIONS[key] = result
+        return result
+
+
+_LUMPED_CACHE_SIZE = 16
+_LUMPED_SOLUTIONS: dict[tuple[Any, ...], TwoTankResult] = {}
+"""The lumped ODE's solutions of this process by their inputs (``GateRoles.lumped_model``)."""
 
 
 def needs_snapshot(case: CaseView, time: float, field: str = "time") -> list[Problem]:
