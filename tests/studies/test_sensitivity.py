@@ -351,6 +351,23 @@ def test_an_order_cell_is_narrow_just_outside_its_band_and_a_stop_is_never_narro
     assert not metric.is_order and metric.narrow
 
 
+def test_update_drops_an_old_row_of_a_fault_now_na_on_the_case():
+    """A fault measured on a case by an older matrix and found n/a on it now (it cannot act there) is no row
+    of the case: kept, it would count as unexpectedly blind though it was never run on the current code."""
+    from validation.studies.sensitivity import merge_matrices
+
+    old = _matrix({CONTROL: PASSING, "gate_lag": PASSING, "alpha_x5": PASSING})
+    old.provenance = {"git_commit": "a" * 40}
+    new = _matrix({CONTROL: PASSING})
+    new.provenance = {"git_commit": "b" * 40}
+    new.not_applicable = {"tank": {"gate_lag": "no moving body"}}
+    merged = merge_matrices(old, new, {"tank": {}})
+    assert merged.fault_names("tank") == [CONTROL, "alpha_x5"]
+    s = merged.summary("tank")
+    assert "gate_lag" not in s.unexpected_blind and s.not_applicable == {"gate_lag": "no moving body"}
+    assert s.unexpected_blind == ["alpha_x5"]  # an old row the new matrix says nothing of is kept
+
+
 def test_update_keeps_the_rows_not_rerun_with_the_commit_they_were_measured_at():
     from validation.studies.sensitivity import merge_matrices
 

@@ -290,11 +290,14 @@ def merge_matrices(
     """``current`` with the rows of ``previous`` it did not run kept (``sphval sensitivity --update``).
 
     A row is a (case, fault) pair with its cells and runs: the rows ``current`` ran replace the previous
-    ones whole; every kept row records the commit it was measured at (``FaultRun.commit``), so that the
+    ones whole, and a fault ``current`` finds n/a on a case drops that case's previous row of it; every kept row records the commit it was measured at (``FaultRun.commit``), so that the
     rendered matrix says which rows are older. ``expectations`` (the whole file) are re-applied to every
     case of the merged matrix.
     """
+    # A row is replaced by what ``current`` says of it: its runs, or that the fault cannot act on the case
+    # (an n/a row is not run, and an older run of it is no row of the case any more).
     ran = {(r.case, r.fault) for r in current.runs}
+    ran |= {(case, fault) for case, faults in current.not_applicable.items() for fault in faults}
     old_commit = str(previous.provenance.get("git_commit", "?"))
     new_commit = str(current.provenance.get("git_commit", "?"))
     kept_runs = [
