@@ -290,8 +290,9 @@ def merge_matrices(
     """``current`` with the rows of ``previous`` it did not run kept (``sphval sensitivity --update``).
 
     A row is a (case, fault) pair with its cells and runs: the rows ``current`` ran replace the previous
-    ones whole, and a fault ``current`` finds n/a on a case drops that case's previous row of it; every kept row records the commit it was measured at (``FaultRun.commit``), so that the
-    rendered matrix says which rows are older. ``expectations`` (the whole file) are re-applied to every
+    ones whole, and a fault ``current`` finds n/a on a case drops that case's previous row of it; every
+    kept row records the commit it was measured at (``FaultRun.commit``), so that the rendered matrix says
+    which rows are older. ``expectations`` (the whole file) are re-applied to every
     case of the merged matrix.
     """
     # A row is replaced by what ``current`` says of it: its runs, or that the fault cannot act on the case
