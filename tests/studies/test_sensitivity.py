@@ -388,3 +388,22 @@ def test_update_keeps_the_rows_not_rerun_with_the_commit_they_were_measured_at()
     text = render_markdown(merged)
     assert "`gravity_plus5` (aaaaaaa)" in text and "kept by `--update`" in text
     assert Matrix.from_dict(merged.to_dict()).run("tank", "gravity_plus5").commit == "a" * 40
+
+
+def test_a_check_the_control_fails_catches_nothing():
+    """Every Poiseuille defect once read as caught by the order cells that the correct solver fails too: a
+    failure on a faulted run of a check the control fails is no catch; one the control passes is."""
+    from validation.studies.sensitivity.evaluation import _not_where_the_control_fails
+    from validation.studies.sensitivity.matrix import Cell
+
+    def cell(check: str) -> Cell:
+        return Cell("tank", "kernel_w_x1.05", check, "reference_sph", 1.7, 0.25, FAIL, True, "observed_order")
+
+    control = {"profile (order)": FAIL, "profile": PASS, "at_rest": ERROR}
+    assert not _not_where_the_control_fails(cell("profile (order)"), control).caught
+    assert (
+        "the control fails this check too"
+        in _not_where_the_control_fails(cell("profile (order)"), control).detail
+    )
+    assert not _not_where_the_control_fails(cell("at_rest"), control).caught
+    assert _not_where_the_control_fails(cell("profile"), control).caught

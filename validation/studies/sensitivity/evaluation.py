@@ -195,8 +195,10 @@ def evaluate_matrix(
                 if members and case.ensemble is not None:
                     spreads = _control_spreads(case, case_paths[name], row, members, peers)
                     runs += [_fault_run(case, r, t_end, default_numerics) for r in members]
-            elif spreads:
-                row = [_beyond_spread(c, spreads) for c in row]
+            else:
+                row = [_not_where_the_control_fails(c, control) for c in row]
+                if spreads:
+                    row = [_beyond_spread(c, spreads) for c in row]
             cells += row
             runs += [_fault_run(case, r, t_end, default_numerics, rung=True) for r in ladder[1:]]
             runs.append(_fault_run(case, rec, t_end, default_numerics))
@@ -240,6 +242,15 @@ def _control_spreads(
             note = f"control ensemble of {len(values[c.check])}: mean {mean:.3g}, spread {spread:.3g}"
             c.detail = f"{c.detail}; {note}" if c.detail else note
     return out
+
+
+def _not_where_the_control_fails(cell: Cell, control: Mapping[str, str]) -> Cell:
+    """``cell`` not caught when the correct solver fails (or errs on) the same check: a check the control
+    fails tells a defect from nothing, so its failure on a faulted run is no evidence of a catch."""
+    if not cell.caught or control.get(cell.check) not in CAUGHT_VERDICTS:
+        return cell
+    why = f"the control {control[cell.check]}s this check too: no catch"
+    return replace(cell, caught=False, detail=f"{cell.detail}; {why}" if cell.detail else why)
 
 
 def _beyond_spread(cell: Cell, spreads: dict[str, tuple[float, float]]) -> Cell:
